@@ -1,0 +1,114 @@
+//! The paper's small vocabulary of maps (Sec. II, Notation).
+//!
+//! Frame convention everywhere in this crate: the paper's inertial frame {I}, with
+//! `e3 = [0, 0, 1]` pointing **down**; gravity is `+g e3`.
+
+use nalgebra::{Matrix3, Vector3};
+
+/// `e3 = [0, 0, 1]`, the inertial "down" axis (and the body z axis in {B}).
+pub fn e3() -> Vector3<f64> {
+    Vector3::new(0.0, 0.0, 1.0)
+}
+
+/// `S(a)`: the skew-symmetric matrix with `S(a) b = a × b`.
+pub fn skew(a: &Vector3<f64>) -> Matrix3<f64> {
+    Matrix3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)
+}
+
+/// `Π(a) b = (I - a aᵀ) b`: the projection of `b` onto the plane orthogonal to the unit vector `a`.
+pub fn project_out(a: &Vector3<f64>, b: &Vector3<f64>) -> Vector3<f64> {
+    b - a * a.dot(b)
+}
+
+/// An angle wrapped into `(-π, π]` [rad].
+pub fn wrap_angle(angle: f64) -> f64 {
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let mut a = angle.rem_euclid(two_pi);
+    if a > std::f64::consts::PI {
+        a -= two_pi;
+    }
+    a
+}
+
+/// Yaw `ψ = atan2(R21, R11)` [rad] of a body-to-inertial rotation matrix (ZYX convention).
+pub fn yaw_of(r: &Matrix3<f64>) -> f64 {
+    r[(1, 0)].atan2(r[(0, 0)])
+}
+
+/// `exp(S(φ))` by Rodrigues' formula: the rotation by the angle `‖φ‖` [rad] about `φ/‖φ‖`.
+pub fn exp_so3(phi: &Vector3<f64>) -> Matrix3<f64> {
+    let theta2 = phi.norm_squared();
+    let k = skew(phi);
+    let (a, b) = if theta2 < 1e-12 {
+        // Taylor series of sin θ/θ and (1 - cos θ)/θ², exact to double precision here.
+        (1.0 - theta2 / 6.0, 0.5 - theta2 / 24.0)
+    } else {
+        let theta = theta2.sqrt();
+        (theta.sin() / theta, (1.0 - theta.cos()) / theta2)
+    };
+    Matrix3::identity() + k * a + k * k * b
+}
+
+/// The nearest rotation matrix to `m` (polar decomposition by Newton iteration), used to remove
+/// round-off drift from an integrated attitude.
+pub fn orthonormalize(m: &Matrix3<f64>) -> Matrix3<f64> {
+    let mut r = *m;
+    for _ in 0..3 {
+        match r.transpose().try_inverse() {
+            Some(inv_t) => r = (r + inv_t) * 0.5,
+            None => break,
+        }
+    }
+    r
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn skew_is_the_cross_product() {
+        let a = Vector3::new(0.3, -1.2, 2.0);
+        let b = Vector3::new(-0.7, 0.4, 0.9);
+        assert_relative_eq!(skew(&a) * b, a.cross(&b), epsilon = 1e-15);
+    }
+
+    #[test]
+    fn projection_is_minus_skew_squared() {
+        let a = Vector3::new(0.3, -1.2, 2.0).normalize();
+        let b = Vector3::new(-0.7, 0.4, 0.9);
+        let s = skew(&a);
+        assert_relative_eq!(project_out(&a, &b), -(s * s) * b, epsilon = 1e-14);
+    }
+
+    #[test]
+    fn wrap_angle_lands_in_half_open_interval() {
+        use std::f64::consts::PI;
+        assert_relative_eq!(wrap_angle(3.0 * PI), PI, epsilon = 1e-12);
+        assert_relative_eq!(wrap_angle(-PI), PI, epsilon = 1e-12);
+        assert_relative_eq!(wrap_angle(-0.5), -0.5, epsilon = 1e-15);
+        assert_relative_eq!(wrap_angle(7.0), 7.0 - 2.0 * PI, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn exp_so3_matches_series_and_is_a_rotation() {
+        let phi = Vector3::new(0.4, -0.2, 0.9);
+        let r = exp_so3(&phi);
+        // Series exp(K) = Σ K^k / k!
+        let k = skew(&phi);
+        let mut series = Matrix3::identity();
+        let mut term = Matrix3::identity();
+        for i in 1..30 {
+            term = term * k / i as f64;
+            series += term;
+        }
+        assert_relative_eq!(r, series, epsilon = 1e-14);
+        assert_relative_eq!(r.transpose() * r, Matrix3::identity(), epsilon = 1e-14);
+        assert_relative_eq!(
+            yaw_of(&exp_so3(&Vector3::new(0.0, 0.0, 0.7))),
+            0.7,
+            epsilon = 1e-14
+        );
+    }
+}

@@ -1,0 +1,162 @@
+//! Parameters as data, with the paper's values (Sec. VI) as documented defaults.
+
+use serde::{Deserialize, Serialize};
+
+/// Physical parameters of the quadrotor-slung-load system. The controller holds the values it
+/// **believes**; the plant holds the true ones; they may differ (that is what the UDEs absorb).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ModelParams {
+    /// Quadrotor mass `m_Q` [kg]. Default 0.21 (Sec. VI).
+    pub m_q: f64,
+    /// Load mass `m_L` [kg]. Default 0.05 (Sec. VI).
+    pub m_l: f64,
+    /// Cable length `ℓ` [m]. Default 0.6 (Sec. VI).
+    pub ell: f64,
+    /// Gravitational acceleration `g` [m/s²], along `+e3` (down). Default 9.81.
+    pub g: f64,
+}
+
+impl Default for ModelParams {
+    fn default() -> Self {
+        ModelParams {
+            m_q: 0.21,
+            m_l: 0.05,
+            ell: 0.6,
+            g: 9.81,
+        }
+    }
+}
+
+impl ModelParams {
+    /// An error naming the first parameter that is not finite and positive.
+    pub fn validate(&self) -> Result<(), String> {
+        for (name, v) in [
+            ("m_q", self.m_q),
+            ("m_l", self.m_l),
+            ("ell", self.ell),
+            ("g", self.g),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(format!("{name} must be finite and positive, got {v}"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Control gains of eqs (13)-(21); defaults are the paper's (Sec. VI).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Gains {
+    /// `k_p` [1/s], position error in the coupling error `e = k_p e_p + e_v`. Default 1.
+    pub k_p: f64,
+    /// `k_2` [1/s], coupling error damping in (13). Default 1.
+    pub k_2: f64,
+    /// `k_n` [1/s], cable direction error in `ω_d`. Default 2.
+    pub k_n: f64,
+    /// `k_ω` [1/s], cable rate error in `τ_x`. Default 2.
+    pub k_omega: f64,
+    /// `k_ψ` [1/s], yaw error in (21). Default 2.
+    pub k_psi: f64,
+    /// `k_ωQ` [1/s], thrust direction error in (21). Default 4.
+    pub k_omega_q: f64,
+    /// `k_L` [1/s], load UDE filter bandwidth `G_L(s) = k_L/(s + k_L)`. 0 turns the UDE off. Default 10.
+    pub k_l: f64,
+    /// `k_C` [1/s], cable UDE filter bandwidth `G_C(s) = k_C/(s + k_C)`. 0 turns the UDE off. Default 10.
+    pub k_c: f64,
+}
+
+impl Default for Gains {
+    fn default() -> Self {
+        Gains {
+            k_p: 1.0,
+            k_2: 1.0,
+            k_n: 2.0,
+            k_omega: 2.0,
+            k_psi: 2.0,
+            k_omega_q: 4.0,
+            k_l: 10.0,
+            k_c: 10.0,
+        }
+    }
+}
+
+impl Gains {
+    /// An error naming the first gain that is not finite and non-negative.
+    pub fn validate(&self) -> Result<(), String> {
+        let all = [
+            ("k_p", self.k_p),
+            ("k_2", self.k_2),
+            ("k_n", self.k_n),
+            ("k_omega", self.k_omega),
+            ("k_psi", self.k_psi),
+            ("k_omega_q", self.k_omega_q),
+            ("k_l", self.k_l),
+            ("k_c", self.k_c),
+        ];
+        for (name, v) in all {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(format!(
+                    "gain {name} must be finite and non-negative, got {v}"
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The coefficient of `n_d` in `W` (design.md §8).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum CableFeedforward {
+    /// Coefficient 1, as the Lyapunov derivative (17) implies. Default.
+    #[default]
+    Unit,
+    /// Coefficient `k_n`, as (20) prints (also Lyapunov-valid).
+    KN,
+}
+
+/// Along which model the controller differentiates its own signals (design.md §8).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum DerivativeModel {
+    /// Exact derivatives along the disturbance-free closed-loop model, UDE states propagated.
+    /// Default: the one that works.
+    #[default]
+    ClosedLoop,
+    /// The paper's definition: nominal part with estimation errors zero (`ė_v = -w`, `Δ̂`
+    /// frozen). Unstable at the paper's gains; kept to show it.
+    PaperNominal,
+}
+
+/// Variants of the law that the paper's text leaves open or prints differently.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct LawOptions {
+    pub cable_feedforward: CableFeedforward,
+    pub derivatives: DerivativeModel,
+}
+
+/// Everything the UDE controller is configured with.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct UdeParams {
+    /// The masses, cable length and gravity the controller believes.
+    pub model: ModelParams,
+    pub gains: Gains,
+    pub options: LawOptions,
+    /// Desired yaw `ψ_d` [rad]. Default 0.
+    pub yaw_d: f64,
+}
+
+impl UdeParams {
+    pub fn validate(&self) -> Result<(), String> {
+        self.model.validate()?;
+        self.gains.validate()?;
+        if !self.yaw_d.is_finite() {
+            return Err(format!("yaw_d must be finite, got {}", self.yaw_d));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,139 @@
+//! What goes into and comes out of a controller. All vectors in the paper's inertial frame
+//! (`e3` down) unless a field says "body".
+
+use crate::trajectory::TrajectoryPoint;
+use nalgebra::{Matrix3, Vector3};
+
+/// The measured state of the system (motion capture: positions, velocities, attitude).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Measurement {
+    /// Load position `p_L` [m].
+    pub load_position: Vector3<f64>,
+    /// Load velocity `v_L` [m/s].
+    pub load_velocity: Vector3<f64>,
+    /// Quadrotor position `p_Q` [m] (centre of mass).
+    pub quad_position: Vector3<f64>,
+    /// Quadrotor velocity `v_Q` [m/s].
+    pub quad_velocity: Vector3<f64>,
+    /// Attitude `R` ∈ SO(3), body {B} to inertial {I}.
+    pub attitude: Matrix3<f64>,
+}
+
+impl Measurement {
+    /// The name of the first non-finite field, if any.
+    pub fn first_non_finite(&self) -> Option<&'static str> {
+        let fields = [
+            ("load_position", self.load_position),
+            ("load_velocity", self.load_velocity),
+            ("quad_position", self.quad_position),
+            ("quad_velocity", self.quad_velocity),
+        ];
+        for (name, v) in fields {
+            if !v.iter().all(|x| x.is_finite()) {
+                return Some(name);
+            }
+        }
+        if !self.attitude.iter().all(|x| x.is_finite()) {
+            return Some("attitude");
+        }
+        None
+    }
+}
+
+/// The controller's command, eq (21): what a quadrotor's flight controller takes.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Command {
+    /// Collective thrust `T` [N], along `-r = -R e3` (up at hover).
+    pub thrust: f64,
+    /// Body angular velocity `ω_Q` [rad/s], body frame.
+    pub body_rates: Vector3<f64>,
+}
+
+/// Internal signals of the UDE law, for logging and plots.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Diagnostics {
+    /// Load position error `e_p = p_L - p_d` [m].
+    pub e_p: Vector3<f64>,
+    /// Load velocity error `e_v = v_L - ṗ_d` [m/s].
+    pub e_v: Vector3<f64>,
+    /// Measured cable direction `n = (p_Q - p_L)/‖p_Q - p_L‖` (load to quadrotor).
+    pub n: Vector3<f64>,
+    /// Measured cable angular velocity `ω` [rad/s].
+    pub omega: Vector3<f64>,
+    /// Desired cable direction `n_d = F_xd/‖F_xd‖`.
+    pub n_d: Vector3<f64>,
+    /// Cable rate error `e_ω = S(n)(ω - ω_d)` [rad/s].
+    pub e_omega: Vector3<f64>,
+    /// Thrust direction error `e_r = r - r_d`.
+    pub e_r: Vector3<f64>,
+    /// Load UDE estimate `Δ̂_L` [m/s²].
+    pub delta_l_hat: Vector3<f64>,
+    /// Cable UDE estimate `Δ̂_C` [rad/s²].
+    pub delta_c_hat: Vector3<f64>,
+    /// Virtual load force `F_xd` (13) [N].
+    pub f_xd: Vector3<f64>,
+    /// Desired cable tension `T_x = nᵀF_xd` (10) [N].
+    pub t_x: f64,
+    /// Cable torque input `τ_x` [rad/s²].
+    pub tau_x: Vector3<f64>,
+    /// Equivalent input `F_x` (7) [N].
+    pub f_x: Vector3<f64>,
+    /// Desired thrust axis `r_d = -F_x/‖F_x‖`.
+    pub r_d: Vector3<f64>,
+}
+
+/// One controller update's result.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct ControlOutput {
+    pub command: Command,
+    pub diagnostics: Diagnostics,
+}
+
+/// Why a controller update was refused. The controller's state is unchanged when it is.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ControlError {
+    /// A measurement or reference field is NaN or infinite.
+    NonFinite(&'static str),
+    /// Update time earlier than the previous one.
+    TimeWentBackwards { previous: f64, now: f64 },
+    /// Load and quadrotor at the same point: no cable direction.
+    CableDegenerate,
+    /// `‖F_xd‖` or `‖F_x‖` is zero or the result is not finite: the law is undefined here.
+    Singular(&'static str),
+}
+
+impl std::fmt::Display for ControlError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ControlError::NonFinite(field) => write!(f, "non-finite input: {field}"),
+            ControlError::TimeWentBackwards { previous, now } => {
+                write!(
+                    f,
+                    "update time {now} s is before the previous update at {previous} s"
+                )
+            }
+            ControlError::CableDegenerate => {
+                write!(f, "load and quadrotor coincide: cable direction undefined")
+            }
+            ControlError::Singular(what) => write!(f, "control law singular: {what}"),
+        }
+    }
+}
+
+impl std::error::Error for ControlError {}
+
+/// One small interface for every controller (UDE and baselines): measured state and reference
+/// in, command out.
+pub trait Controller: Send {
+    /// Compute the command at time `t` [s]. Times must not decrease between calls.
+    fn update(
+        &mut self,
+        t: f64,
+        m: &Measurement,
+        reference: &TrajectoryPoint,
+    ) -> Result<ControlOutput, ControlError>;
+    /// Forget all internal state (back to just-constructed).
+    fn reset(&mut self);
+    /// A short name (`ude`, `nominal`, ...).
+    fn name(&self) -> &'static str;
+}

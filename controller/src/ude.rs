@@ -1,0 +1,447 @@
+//! The UDE-based backstepping controller of Sec. IV, as corrected in design.md §8.
+//!
+//! Where each equation lives:
+//! - [`UdeController::law`]: (13) `F_xd`, (10) `T_x`, `n_d`, `ω_d`, `e_ω`, `W` (from (18)),
+//!   `τ_x = W + Δ̂_C`, (7) `F_x`, `r_d`; UDE estimates (14) `Δ̂_L = k_L (v_L + ϖ_L)` and
+//!   `Δ̂_C = k_C (S(n)ω + ϖ_C)`.
+//! - [`UdeController::model_rates`]: the disturbance-free x-system (8) along which the law's
+//!   derivatives are taken, and the UDE filter equations.
+//! - [`UdeController::command`]: (6) `T = -F_xᵀ r` and (21) `ω_Q`.
+//! - [`UdeFilters::advance`]: the UDE states `ϖ_L, ϖ_C` between updates (exact for a held input).
+//!
+//! Derivatives (`Ḟ_xd, F̈_xd, F⃛_xd, ω̇_d, ω̈_d, ṙ_d`) come from jets (see `jet.rs`): the law is
+//! evaluated on jets of the model state, the state jets are extended by one order through the
+//! model, and this repeats until `r_d` is known to first order. Every coefficient carried is
+//! exact; none is estimated.
+
+use crate::jet::{Jet, VJet};
+use crate::math::{e3, project_out, wrap_angle, yaw_of};
+use crate::params::{CableFeedforward, DerivativeModel, UdeParams};
+use crate::trajectory::TrajectoryPoint;
+use crate::types::{Command, ControlError, ControlOutput, Controller, Diagnostics, Measurement};
+use nalgebra::{Matrix3, Vector3};
+
+/// Jets carry orders 0..=3 (`F⃛_xd` is the highest derivative the law needs).
+pub const ORDERS: usize = 4;
+type J = Jet<ORDERS>;
+type V = VJet<ORDERS>;
+
+/// How far each state jet must reach (design.md §8, "What each term needs"):
+/// `e_p, e_v, ϖ_L` to 3rd order (for `F⃛_xd`), `n` to 2nd (for `ω̈_d`), `ω, ϖ_C` to 1st (for `τ̇_x`).
+const LEN_LOAD: usize = 4;
+const LEN_N: usize = 3;
+const LEN_OMEGA: usize = 2;
+/// Each pass extends every state by at least one order; 8 is more than the 6 needed.
+const MAX_PASSES: usize = 8;
+
+/// The state the law is a function of: the x-system (2) and the two UDE filter states.
+/// Inertial frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ModelState {
+    /// `e_p = p_L - p_d` [m].
+    pub e_p: Vector3<f64>,
+    /// `e_v = v_L - ṗ_d` [m/s].
+    pub e_v: Vector3<f64>,
+    /// Cable direction `n` (unit, load to quadrotor).
+    pub n: Vector3<f64>,
+    /// Cable angular velocity `ω` [rad/s] (`ω ⊥ n`).
+    pub omega: Vector3<f64>,
+    /// Load UDE state `ϖ_L` [m/s].
+    pub varpi_l: Vector3<f64>,
+    /// Cable UDE state `ϖ_C` [rad/s].
+    pub varpi_c: Vector3<f64>,
+}
+
+/// Jets of the model state.
+#[derive(Clone, Copy, Debug)]
+struct StateJets {
+    e_p: V,
+    e_v: V,
+    n: V,
+    omega: V,
+    varpi_l: V,
+    varpi_c: V,
+}
+
+/// The law's signals as jets in time: `deriv(k)` gives the exact k-th time derivative along
+/// the model, for `k < len`.
+#[derive(Clone, Copy, Debug)]
+pub struct LawJets {
+    /// `F_xd` (13) [N]; known to 3rd order.
+    pub f_xd: V,
+    /// `T_x = nᵀF_xd` (10) [N].
+    pub t_x: J,
+    /// `n_d = F_xd/‖F_xd‖`.
+    pub n_d: V,
+    /// `ω_d = ω_nd + k_n S(n) n_d` [rad/s]; known to 2nd order.
+    pub omega_d: V,
+    /// `e_ω = S(n)(ω - ω_d)` [rad/s].
+    pub e_omega: V,
+    /// `Δ̂_L` [m/s²].
+    pub delta_l: V,
+    /// `Δ̂_C` [rad/s²].
+    pub delta_c: V,
+    /// `τ_x = W + Δ̂_C` [rad/s²].
+    pub tau_x: V,
+    /// `F_x` (7) [N].
+    pub f_x: V,
+    /// `r_d = -F_x/‖F_x‖`; known to 1st order.
+    pub r_d: V,
+    /// Passes of the jet recursion it took.
+    pub passes: usize,
+}
+
+/// Jets of the reference: `p_d`, `ṗ_d`, `p̈_d` to 3rd order each.
+#[derive(Clone, Copy, Debug)]
+struct RefJets {
+    v: V,
+    a: V,
+}
+
+impl RefJets {
+    fn new(r: &TrajectoryPoint) -> Self {
+        RefJets {
+            v: V::from_derivs(&r.p[1..5]),
+            a: V::from_derivs(&r.p[2..6]),
+        }
+    }
+}
+
+/// The UDE filter states and what they integrate between updates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct UdeFilters {
+    /// `ϖ_L` [m/s].
+    pub varpi_l: Vector3<f64>,
+    /// `ϖ_C` [rad/s].
+    pub varpi_c: Vector3<f64>,
+    /// Time of the last update [s].
+    pub t: f64,
+    /// Inputs held since the last update: `ϖ̇_L = -k_L ϖ_L + u_L`, `ϖ̇_C = -k_C ϖ_C + u_C`.
+    pub u_l: Vector3<f64>,
+    pub u_c: Vector3<f64>,
+}
+
+/// `(1 - e^{-k h})/k`, and `h` at `k = 0`.
+fn phi(k: f64, h: f64) -> f64 {
+    if k == 0.0 { h } else { -(-k * h).exp_m1() / k }
+}
+
+impl UdeFilters {
+    /// The filters advanced to time `t`, their inputs held (exact for a zero-order-hold input).
+    pub fn advance(&self, t: f64, k_l: f64, k_c: f64) -> Self {
+        let h = t - self.t;
+        let mut out = *self;
+        out.varpi_l = self.varpi_l * (-k_l * h).exp() + self.u_l * phi(k_l, h);
+        out.varpi_c = self.varpi_c * (-k_c * h).exp() + self.u_c * phi(k_c, h);
+        out.t = t;
+        out
+    }
+}
+
+/// The UDE controller: the law of Sec. IV with both estimators, exact derivatives.
+#[derive(Clone, Debug)]
+pub struct UdeController {
+    pub params: UdeParams,
+    filters: Option<UdeFilters>,
+}
+
+/// Cable direction and angular velocity from measured positions and velocities, eq (2),
+/// normalised by the measured distance (so a wrongly believed `ℓ` does not bend `n` off S²).
+pub fn cable_state(m: &Measurement) -> Result<(Vector3<f64>, Vector3<f64>), ControlError> {
+    let d = m.quad_position - m.load_position;
+    let len2 = d.norm_squared();
+    if !(len2 > 1e-12) {
+        return Err(ControlError::CableDegenerate);
+    }
+    let n = d / len2.sqrt();
+    let omega = d.cross(&(m.quad_velocity - m.load_velocity)) / len2;
+    Ok((n, omega))
+}
+
+impl UdeController {
+    pub fn new(params: UdeParams) -> Self {
+        UdeController {
+            params,
+            filters: None,
+        }
+    }
+
+    /// The UDE filter states, once the first update has initialised them.
+    pub fn filters(&self) -> Option<&UdeFilters> {
+        self.filters.as_ref()
+    }
+
+    /// Replace the filter states (for FMU state restore).
+    pub fn set_filters(&mut self, f: Option<UdeFilters>) {
+        self.filters = f;
+    }
+
+    /// The law on jets of the model state (equations listed in the module doc).
+    fn law(&self, x: &StateJets, rf: &RefJets, passes: usize) -> LawJets {
+        let p = &self.params;
+        let (k, m) = (&p.gains, &p.model);
+        let paper = p.options.derivatives == DerivativeModel::PaperNominal;
+        // Load loop: e = k_p e_p + e_v, w = e_p + k_p e_v + k_2 e.
+        let e = x.e_p * k.k_p + x.e_v;
+        let w = x.e_p + x.e_v * k.k_p + e * k.k_2;
+        // (14) realised in time: Δ̂_L = k_L (v_L + ϖ_L).
+        let v_l = x.e_v + rf.v;
+        let mut delta_l = (v_l + x.varpi_l) * k.k_l;
+        if paper {
+            delta_l = V::constant(delta_l.value());
+        }
+        // (13) F_xd = -m_L [w + g e3 - p̈_d + Δ̂_L];  (10) T_x = nᵀF_xd;  n_d = F_xd/‖F_xd‖.
+        let f_xd = (w - rf.a + delta_l).add_const(e3() * m.g) * (-m.m_l);
+        let t_x = x.n.dot(&f_xd);
+        let inv_norm = f_xd.norm().recip();
+        let n_d = f_xd.mul_scalar(&inv_norm);
+        // Cable loop (Sec. IV-B): ω_nd = S(n_d)Ḟ_xd/‖F_xd‖, ω_d = ω_nd + k_n S(n) n_d,
+        // e_ω = S(n)(ω - ω_d).
+        let omega_nd = n_d.cross(&f_xd.d()).mul_scalar(&inv_norm);
+        let omega_d = omega_nd + x.n.cross(&n_d) * k.k_n;
+        let dw = x.omega - omega_d;
+        let e_omega = x.n.cross(&dw);
+        // W = S(ṅ)(ω - ω_d) - S(n) ω̇_d + c n_d + k_ω e_ω  (c = 1 from (17), or k_n as (20)).
+        let c_ff = match p.options.cable_feedforward {
+            CableFeedforward::Unit => 1.0,
+            CableFeedforward::KN => k.k_n,
+        };
+        let big_w = x.n.d().cross(&dw) - x.n.cross(&omega_d.d()) + n_d * c_ff + e_omega * k.k_omega;
+        // Cable UDE: Δ̂_C = k_C (S(n)ω + ϖ_C);  τ_x = W + Δ̂_C.
+        let mut delta_c = (x.n.cross(&x.omega) + x.varpi_c) * k.k_c;
+        if paper {
+            delta_c = V::constant(delta_c.value());
+        }
+        let tau_x = big_w + delta_c;
+        // (7) F_x = ((m_Q+m_L)/m_L T_x - m_Q ℓ ‖ω‖²) n + m_Q ℓ Π(n) τ_x.
+        let mql = m.m_q * m.ell;
+        let along = t_x * ((m.m_q + m.m_l) / m.m_l) - x.omega.norm_squared() * mql;
+        let f_x = x.n.mul_scalar(&along) + tau_x.project_out_of(&x.n) * mql;
+        // r_d = -F_x/‖F_x‖ (Sec. IV-C).
+        let r_d = -f_x.mul_scalar(&f_x.norm().recip());
+        LawJets {
+            f_xd,
+            t_x,
+            n_d,
+            omega_d,
+            e_omega,
+            delta_l,
+            delta_c,
+            tau_x,
+            f_x,
+            r_d,
+            passes,
+        }
+    }
+
+    /// Time derivatives of the state jets along the model the law is differentiated on.
+    ///
+    /// Closed-loop model (design.md §8): `ė_p = e_v`, `ė_v = T_x n/m_L + g e3 - p̈_d` ((8) with
+    /// `Δ_Lx = 0`), `ṅ = S(ω) n`, `ω̇ = S(n) τ_x + a_C` with `a_C = -S(n) Π(r) F_x/(m_Q ℓ)` held
+    /// at its measured value, and the UDE filters by their own equations:
+    /// `ϖ̇_L = -k_L ϖ_L - k_L v_L - F_xd/m_L - g e3`,
+    /// `ϖ̇_C = -k_C ϖ_C - k_C S(n)ω - S(ṅ)ω + Π(n) τ_x`.
+    ///
+    /// Paper's nominal model: `ė_v = -w`, `ω̇ = S(n)(τ_x - Δ̂_C)`, `Δ̂` frozen.
+    fn model_rates(
+        &self,
+        x: &StateJets,
+        law: &LawJets,
+        rf: &RefJets,
+        r: &Vector3<f64>,
+    ) -> StateJets {
+        let p = &self.params;
+        let (k, m) = (&p.gains, &p.model);
+        let n_dot = x.omega.cross(&x.n);
+        let e_v_dot;
+        let omega_dot;
+        match p.options.derivatives {
+            DerivativeModel::ClosedLoop => {
+                e_v_dot = (x.n.mul_scalar(&law.t_x) * (1.0 / m.m_l) - rf.a).add_const(e3() * m.g);
+                let a_c = if law.f_x.len > 0 {
+                    let f_x = law.f_x.value();
+                    V::constant(-x.n.value().cross(&project_out(r, &f_x)) / (m.m_q * m.ell))
+                } else {
+                    V::unknown()
+                };
+                omega_dot = x.n.cross(&law.tau_x) + a_c;
+            }
+            DerivativeModel::PaperNominal => {
+                let e = x.e_p * k.k_p + x.e_v;
+                e_v_dot = -(x.e_p + x.e_v * k.k_p + e * k.k_2);
+                omega_dot = x.n.cross(&(law.tau_x - law.delta_c));
+            }
+        }
+        let v_l = x.e_v + rf.v;
+        let varpi_l_dot =
+            (x.varpi_l * (-k.k_l) - v_l * k.k_l - law.f_xd * (1.0 / m.m_l)).add_const(-e3() * m.g);
+        let varpi_c_dot =
+            x.varpi_c * (-k.k_c) - x.n.cross(&x.omega) * k.k_c - x.n.d().cross(&x.omega)
+                + law.tau_x.project_out_of(&x.n);
+        StateJets {
+            e_p: x.e_v,
+            e_v: e_v_dot,
+            n: n_dot,
+            omega: omega_dot,
+            varpi_l: varpi_l_dot,
+            varpi_c: varpi_c_dot,
+        }
+    }
+
+    /// Evaluate the law and all its derivatives at a model state. `r = R e3` is the measured
+    /// thrust axis (it enters only the held attitude-error term `a_C`).
+    pub fn evaluate(
+        &self,
+        x0: &ModelState,
+        reference: &TrajectoryPoint,
+        r: &Vector3<f64>,
+    ) -> LawJets {
+        let rf = RefJets::new(reference);
+        let mut x = StateJets {
+            e_p: V::value_only(x0.e_p),
+            e_v: V::value_only(x0.e_v),
+            n: V::value_only(x0.n),
+            omega: V::value_only(x0.omega),
+            varpi_l: V::value_only(x0.varpi_l),
+            varpi_c: V::value_only(x0.varpi_c),
+        };
+        let mut law = self.law(&x, &rf, 1);
+        for pass in 2..=MAX_PASSES {
+            if law.r_d.len >= 2 && law.f_xd.len >= LEN_LOAD {
+                break;
+            }
+            let rate = self.model_rates(&x, &law, &rf, r);
+            x = StateJets {
+                e_p: V::integrate(x0.e_p, &rate.e_p, LEN_LOAD),
+                e_v: V::integrate(x0.e_v, &rate.e_v, LEN_LOAD),
+                n: V::integrate(x0.n, &rate.n, LEN_N),
+                omega: V::integrate(x0.omega, &rate.omega, LEN_OMEGA),
+                varpi_l: V::integrate(x0.varpi_l, &rate.varpi_l, LEN_LOAD),
+                varpi_c: V::integrate(x0.varpi_c, &rate.varpi_c, LEN_OMEGA),
+            };
+            law = self.law(&x, &rf, pass);
+        }
+        law
+    }
+
+    /// (6) and (21): thrust and body rates from the law's `F_x` and `r_d`.
+    fn command(&self, law: &LawJets, attitude: &Matrix3<f64>) -> Command {
+        let k = &self.params.gains;
+        let r = attitude * e3();
+        let r_d = law.r_d.value();
+        let r_d_dot = law.r_d.deriv(1);
+        let rt = attitude.transpose();
+        // ω_Q = Π(e3)[Rᵀ S(r_d) ṙ_d + k_ωQ S(e3) Rᵀ r_d] - k_ψ wrap(ψ - ψ_d) e3
+        let mut body_rates = rt * r_d.cross(&r_d_dot) + e3().cross(&(rt * r_d)) * k.k_omega_q;
+        body_rates.z = 0.0;
+        body_rates.z -= k.k_psi * wrap_angle(yaw_of(attitude) - self.params.yaw_d);
+        Command {
+            thrust: -law.f_x.value().dot(&r),
+            body_rates,
+        }
+    }
+
+    /// The model state the law sees for a measurement, with given filter states.
+    fn model_state(
+        m: &Measurement,
+        reference: &TrajectoryPoint,
+        filters: &UdeFilters,
+    ) -> Result<ModelState, ControlError> {
+        let (n, omega) = cable_state(m)?;
+        Ok(ModelState {
+            e_p: m.load_position - reference.p[0],
+            e_v: m.load_velocity - reference.p[1],
+            n,
+            omega,
+            varpi_l: filters.varpi_l,
+            varpi_c: filters.varpi_c,
+        })
+    }
+}
+
+impl Controller for UdeController {
+    fn update(
+        &mut self,
+        t: f64,
+        m: &Measurement,
+        reference: &TrajectoryPoint,
+    ) -> Result<ControlOutput, ControlError> {
+        if let Some(field) = m.first_non_finite() {
+            return Err(ControlError::NonFinite(field));
+        }
+        if !reference.is_finite() {
+            return Err(ControlError::NonFinite("reference"));
+        }
+        if !t.is_finite() {
+            return Err(ControlError::NonFinite("time"));
+        }
+        let (n, omega) = cable_state(m)?;
+        let k = self.params.gains;
+        let filters = match &self.filters {
+            Some(f) if t < f.t => {
+                return Err(ControlError::TimeWentBackwards {
+                    previous: f.t,
+                    now: t,
+                });
+            }
+            Some(f) => f.advance(t, k.k_l, k.k_c),
+            // ϖ_L(0) = -v_L(0), ϖ_C(0) = -S(n(0)) ω(0): both estimates start at zero.
+            None => UdeFilters {
+                varpi_l: -m.load_velocity,
+                varpi_c: -n.cross(&omega),
+                t,
+                u_l: Vector3::zeros(),
+                u_c: Vector3::zeros(),
+            },
+        };
+        let x = Self::model_state(m, reference, &filters)?;
+        let r = m.attitude * e3();
+        let law = self.evaluate(&x, reference, &r);
+        let command = self.command(&law, &m.attitude);
+        if !(law.f_xd.value().norm() > 0.0) {
+            return Err(ControlError::Singular("‖F_xd‖ = 0"));
+        }
+        if !(law.f_x.value().norm() > 0.0) {
+            return Err(ControlError::Singular("‖F_x‖ = 0"));
+        }
+        if !(command.thrust.is_finite() && command.body_rates.iter().all(|v| v.is_finite())) {
+            return Err(ControlError::Singular("non-finite command"));
+        }
+        // Inputs of the UDE filters, held until the next update.
+        let model = &self.params.model;
+        let tau_x = law.tau_x.value();
+        let mut next = filters;
+        next.u_l = -m.load_velocity * k.k_l - law.f_xd.value() / model.m_l - e3() * model.g;
+        next.u_c =
+            -n.cross(&omega) * k.k_c - omega.cross(&n).cross(&omega) + project_out(&n, &tau_x);
+        self.filters = Some(next);
+        let diagnostics = Diagnostics {
+            e_p: x.e_p,
+            e_v: x.e_v,
+            n,
+            omega,
+            n_d: law.n_d.value(),
+            e_omega: law.e_omega.value(),
+            e_r: r - law.r_d.value(),
+            delta_l_hat: law.delta_l.value(),
+            delta_c_hat: law.delta_c.value(),
+            f_xd: law.f_xd.value(),
+            t_x: law.t_x.value(),
+            tau_x,
+            f_x: law.f_x.value(),
+            r_d: law.r_d.value(),
+        };
+        Ok(ControlOutput {
+            command,
+            diagnostics,
+        })
+    }
+
+    fn reset(&mut self) {
+        self.filters = None;
+    }
+
+    fn name(&self) -> &'static str {
+        "ude"
+    }
+}
