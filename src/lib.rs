@@ -1,1 +1,16 @@
+//! qsls: a quadrotor with a cable-slung load under UDE-based robust control (the paper in
+//! `shared/paper`), simulated.
+//!
+//! - [`plant`]: the plants behind one [`plant::Plant`] interface.
+//! - [`disturbance`]: the Brownian disturbances of Sec. VI, constant forces, impulses.
+//! - [`runner`]: the closed loop and its metrics.
+//! - [`scenario`]: scenarios as data, `--set` overrides.
+//! - [`output`]: CSV and JSON files of a run.
+//!
+//! The control law itself lives in the `controller` crate.
 
+pub mod disturbance;
+pub mod output;
+pub mod plant;
+pub mod runner;
+pub mod scenario;

@@ -1,1 +1,105 @@
-fn main() {}
+//! `qsls`: run the paper's scenarios from the command line.
+
+use clap::{Parser, Subcommand};
+use qsls::scenario::{self, PlantKind};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "qsls",
+    version,
+    about = "UDE-based robust control of a quadrotor with a cable-slung load: simulate the paper's scenarios"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Cmd,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// List the built-in scenarios.
+    List,
+    /// Run one scenario (a built-in name or a JSON file) and write its time series and summary.
+    Run {
+        /// Built-in scenario name (see `qsls list`) or path to a scenario JSON file.
+        scenario: String,
+        /// Output folder [default: out/<scenario name>].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Override a scenario field by its dotted path, e.g. `controller.gains.k_l=5`.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        /// Which plant flies it (overrides `plant.kind`).
+        #[arg(long)]
+        plant: Option<PlantKind>,
+    },
+}
+
+/// Exit code for bad input (a bad scenario, key or value).
+const BAD_INPUT: u8 = 2;
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.command {
+        Cmd::List => {
+            for name in scenario::builtin_names() {
+                let s = scenario::load(name, &[]).expect("built-in scenarios parse (tested)");
+                println!("{name:24} {}", s.description);
+            }
+            ExitCode::SUCCESS
+        }
+        Cmd::Run {
+            scenario: which,
+            out,
+            mut sets,
+            plant,
+        } => {
+            if let Some(p) = plant {
+                sets.push(format!("plant.kind=\"{}\"", p.name()));
+            }
+            let s = match scenario::load(&which, &sets) {
+                Ok(s) => s,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(BAD_INPUT);
+                }
+            };
+            let run = s.run();
+            let dir = out.unwrap_or_else(|| PathBuf::from("out").join(&s.name));
+            if let Err(e) = qsls::output::write_run(&dir, &run) {
+                eprintln!("error: cannot write to {}: {e}", dir.display());
+                return ExitCode::FAILURE;
+            }
+            let m = &run.summary;
+            println!(
+                "{}: plant {} controller {}: mean load error {:.4} m (rms {:.4}, max {:.4}), mean quad error {:.4} m, min tension {:.3} N, max cable angle {:.1} deg, max P {:.4}, {}, {} steps in {:.2} s -> {}",
+                m.scenario,
+                m.plant,
+                m.controller,
+                m.mean_load_error_m,
+                m.rms_load_error_m,
+                m.max_load_error_m,
+                m.mean_quad_error_m,
+                m.min_tension_n,
+                m.max_cable_angle_deg,
+                m.max_feasibility_p,
+                match m.diverged_at_s {
+                    Some(t) => format!(
+                        "DIVERGED at {t:.3} s ({})",
+                        m.divergence_reason.as_deref().unwrap_or("")
+                    ),
+                    None => "no divergence".to_string(),
+                },
+                m.steps,
+                m.wall_time_s,
+                dir.display()
+            );
+            if m.diverged {
+                ExitCode::FAILURE
+            } else {
+                ExitCode::SUCCESS
+            }
+        }
+    }
+}

@@ -7,7 +7,7 @@
 //! - [`UdeController::model_rates`]: the disturbance-free x-system (8) along which the law's
 //!   derivatives are taken, and the UDE filter equations.
 //! - [`UdeController::command`]: (6) `T = -F_xᵀ r` and (21) `ω_Q`.
-//! - [`UdeFilters::advance`]: the UDE states `ϖ_L, ϖ_C` between updates (exact for a held input).
+//! - [`UdeFilters::advance`]: the two UDEs between updates (first-order hold on the measurement).
 //!
 //! Derivatives (`Ḟ_xd, F̈_xd, F⃛_xd, ω̇_d, ω̈_d, ṙ_d`) come from jets (see `jet.rs`): the law is
 //! evaluated on jets of the model state, the state jets are extended by one order through the
@@ -107,34 +107,71 @@ impl RefJets {
     }
 }
 
-/// The UDE filter states and what they integrate between updates.
+/// The two UDEs between updates.
+///
+/// Both estimators have the form `Δ̂ = G * (ẏ - a)` with `G(s) = k/(s + k)`:
+/// the load UDE with `y = v_L`, `a = F_xd/m_L + g e3` (16), the cable UDE with `y = S(n)ω`,
+/// `a = S(ṅ)ω - Π(n)τ_x` (design.md §8: `Δ_C = S(n)ω̇ + Π(n)τ_x`). The paper realises them
+/// without differentiating `y` through `Δ̂ = k (y + ϖ)`, `ϖ̇ = -k ϖ - k y - a`.
+///
+/// Between samples, `a` is held and `y` is taken linear between its two measured samples (a
+/// first-order hold, so the measured increment of `y` enters exactly):
+/// `Δ̂⁺ = e^{-kh} Δ̂ + (1 - e^{-kh}) ((y⁺ - y)/h - a)`. Holding `y` as well would bias `Δ̂` by
+/// `≈ k ẏ h/2` (0.8 mm of steady load error on the Lissajous at 1 kHz).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct UdeFilters {
-    /// `ϖ_L` [m/s].
-    pub varpi_l: Vector3<f64>,
-    /// `ϖ_C` [rad/s].
-    pub varpi_c: Vector3<f64>,
     /// Time of the last update [s].
     pub t: f64,
-    /// Inputs held since the last update: `ϖ̇_L = -k_L ϖ_L + u_L`, `ϖ̇_C = -k_C ϖ_C + u_C`.
-    pub u_l: Vector3<f64>,
-    pub u_c: Vector3<f64>,
+    /// `Δ̂_L` [m/s²] and `Δ̂_C` [rad/s²] at `t`.
+    pub delta_l: Vector3<f64>,
+    pub delta_c: Vector3<f64>,
+    /// `y_L = v_L` [m/s] and `y_C = S(n)ω` [rad/s] measured at `t`.
+    pub y_l: Vector3<f64>,
+    pub y_c: Vector3<f64>,
+    /// `a_L` [m/s²] and `a_C` [rad/s²] held since `t`.
+    pub a_l: Vector3<f64>,
+    pub a_c: Vector3<f64>,
 }
 
-/// `(1 - e^{-k h})/k`, and `h` at `k = 0`.
-fn phi(k: f64, h: f64) -> f64 {
-    if k == 0.0 { h } else { -(-k * h).exp_m1() / k }
+/// One step of `Δ̂ = G * (ẏ - a)`, `G = k/(s+k)`, over `h ≥ 0` with `a` held and `y` linear.
+fn ude_step(
+    delta: &Vector3<f64>,
+    y0: &Vector3<f64>,
+    y1: &Vector3<f64>,
+    a: &Vector3<f64>,
+    k: f64,
+    h: f64,
+) -> Vector3<f64> {
+    let c = -(-k * h).exp_m1(); // 1 - e^{-kh}
+    let dy_gain = if h > 0.0 { c / h } else { k }; // (1 - e^{-kh})/h, → k as h → 0
+    delta * (1.0 - c) + (y1 - y0) * dy_gain - a * c
+}
+
+/// `ϖ = Δ̂/k - y`, the paper's filter state (any `Δ̂` is 0 when `k = 0`).
+fn varpi(delta: &Vector3<f64>, y: &Vector3<f64>, k: f64) -> Vector3<f64> {
+    if k > 0.0 { delta / k - y } else { -y }
 }
 
 impl UdeFilters {
-    /// The filters advanced to time `t`, their inputs held (exact for a zero-order-hold input).
-    pub fn advance(&self, t: f64, k_l: f64, k_c: f64) -> Self {
+    /// The filters at time `t` given the new measurements `y_l = v_L`, `y_c = S(n)ω`.
+    pub fn advance(
+        &self,
+        t: f64,
+        y_l: &Vector3<f64>,
+        y_c: &Vector3<f64>,
+        k_l: f64,
+        k_c: f64,
+    ) -> Self {
         let h = t - self.t;
-        let mut out = *self;
-        out.varpi_l = self.varpi_l * (-k_l * h).exp() + self.u_l * phi(k_l, h);
-        out.varpi_c = self.varpi_c * (-k_c * h).exp() + self.u_c * phi(k_c, h);
-        out.t = t;
-        out
+        UdeFilters {
+            t,
+            delta_l: ude_step(&self.delta_l, &self.y_l, y_l, &self.a_l, k_l, h),
+            delta_c: ude_step(&self.delta_c, &self.y_c, y_c, &self.a_c, k_c, h),
+            y_l: *y_l,
+            y_c: *y_c,
+            a_l: self.a_l,
+            a_c: self.a_c,
+        }
     }
 }
 
@@ -346,6 +383,8 @@ impl UdeController {
         m: &Measurement,
         reference: &TrajectoryPoint,
         filters: &UdeFilters,
+        k_l: f64,
+        k_c: f64,
     ) -> Result<ModelState, ControlError> {
         let (n, omega) = cable_state(m)?;
         Ok(ModelState {
@@ -353,8 +392,8 @@ impl UdeController {
             e_v: m.load_velocity - reference.p[1],
             n,
             omega,
-            varpi_l: filters.varpi_l,
-            varpi_c: filters.varpi_c,
+            varpi_l: varpi(&filters.delta_l, &filters.y_l, k_l),
+            varpi_c: varpi(&filters.delta_c, &filters.y_c, k_c),
         })
     }
 }
@@ -377,6 +416,7 @@ impl Controller for UdeController {
         }
         let (n, omega) = cable_state(m)?;
         let k = self.params.gains;
+        let y_c = n.cross(&omega);
         let filters = match &self.filters {
             Some(f) if t < f.t => {
                 return Err(ControlError::TimeWentBackwards {
@@ -384,17 +424,19 @@ impl Controller for UdeController {
                     now: t,
                 });
             }
-            Some(f) => f.advance(t, k.k_l, k.k_c),
+            Some(f) => f.advance(t, &m.load_velocity, &y_c, k.k_l, k.k_c),
             // ϖ_L(0) = -v_L(0), ϖ_C(0) = -S(n(0)) ω(0): both estimates start at zero.
             None => UdeFilters {
-                varpi_l: -m.load_velocity,
-                varpi_c: -n.cross(&omega),
                 t,
-                u_l: Vector3::zeros(),
-                u_c: Vector3::zeros(),
+                delta_l: Vector3::zeros(),
+                delta_c: Vector3::zeros(),
+                y_l: m.load_velocity,
+                y_c,
+                a_l: Vector3::zeros(),
+                a_c: Vector3::zeros(),
             },
         };
-        let x = Self::model_state(m, reference, &filters)?;
+        let x = Self::model_state(m, reference, &filters, k.k_l, k.k_c)?;
         let r = m.attitude * e3();
         let law = self.evaluate(&x, reference, &r);
         let command = self.command(&law, &m.attitude);
@@ -407,13 +449,12 @@ impl Controller for UdeController {
         if !(command.thrust.is_finite() && command.body_rates.iter().all(|v| v.is_finite())) {
             return Err(ControlError::Singular("non-finite command"));
         }
-        // Inputs of the UDE filters, held until the next update.
+        // The UDEs' model accelerations, held until the next update.
         let model = &self.params.model;
         let tau_x = law.tau_x.value();
         let mut next = filters;
-        next.u_l = -m.load_velocity * k.k_l - law.f_xd.value() / model.m_l - e3() * model.g;
-        next.u_c =
-            -n.cross(&omega) * k.k_c - omega.cross(&n).cross(&omega) + project_out(&n, &tau_x);
+        next.a_l = law.f_xd.value() / model.m_l + e3() * model.g;
+        next.a_c = omega.cross(&n).cross(&omega) - project_out(&n, &tau_x);
         self.filters = Some(next);
         let diagnostics = Diagnostics {
             e_p: x.e_p,

@@ -1,0 +1,269 @@
+//! External disturbances on the load and the quadrotor, as data ([`DisturbanceConfig`]) and as
+//! a seeded, reproducible generator ([`Disturbances`]).
+//!
+//! Brownian model of Sec. VI, per body: `ḋ = (-d + a ⊙ w) ⊙ β`, with `β = [16.5, 15, 19]` [1/s],
+//! `a_L = [1.6, 1.5, 2.2]`, `a_Q = [3.2, 3, 4.4]` [N], and `w` zero-mean Gaussian, drawn once per
+//! sample time `T_s` and held, with variance `noise_power` (design.md §8: "noise power 1e-3" is
+//! variance 1e-3 per 1 ms sample). Between samples the filter is solved exactly.
+
+use crate::plant::ExternalForces;
+use nalgebra::Vector3;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, StandardNormal};
+use serde::{Deserialize, Serialize};
+
+/// Which body a force acts on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Body {
+    Load,
+    Quad,
+}
+
+/// An impulse `J` [N·s] on one body at time `t_s`, applied as the force `J/dt` over the plant
+/// step that contains `t_s`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Impulse {
+    pub t_s: f64,
+    pub body: Body,
+    pub impulse_ns: [f64; 3],
+}
+
+/// Disturbances of a scenario. Defaults: the paper's Brownian model, seed 1, nothing else.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DisturbanceConfig {
+    /// Turn the Brownian model on.
+    pub brownian: bool,
+    /// Seed of the Gaussian sequence (same seed, same run).
+    pub seed: u64,
+    /// Sample time `T_s` of `w` [s]. Default 1e-3.
+    pub sample_time_s: f64,
+    /// Variance of each component of `w` per sample. Default 1e-3.
+    pub noise_power: f64,
+    /// `β` [1/s]. Default [16.5, 15, 19].
+    pub rate: [f64; 3],
+    /// `a_L` [N]. Default [1.6, 1.5, 2.2].
+    pub a_load: [f64; 3],
+    /// `a_Q` [N]. Default [3.2, 3, 4.4].
+    pub a_quad: [f64; 3],
+    /// A constant force on the load [N], inertial frame.
+    pub constant_load_n: [f64; 3],
+    /// A constant force on the quadrotor [N], inertial frame.
+    pub constant_quad_n: [f64; 3],
+    pub impulses: Vec<Impulse>,
+}
+
+impl Default for DisturbanceConfig {
+    fn default() -> Self {
+        DisturbanceConfig {
+            brownian: true,
+            seed: 1,
+            sample_time_s: 1e-3,
+            noise_power: 1e-3,
+            rate: [16.5, 15.0, 19.0],
+            a_load: [1.6, 1.5, 2.2],
+            a_quad: [3.2, 3.0, 4.4],
+            constant_load_n: [0.0; 3],
+            constant_quad_n: [0.0; 3],
+            impulses: Vec::new(),
+        }
+    }
+}
+
+impl DisturbanceConfig {
+    pub fn validate(&self) -> Result<(), String> {
+        if !(self.sample_time_s.is_finite() && self.sample_time_s > 0.0) {
+            return Err(format!(
+                "disturbance.sample_time_s must be positive, got {}",
+                self.sample_time_s
+            ));
+        }
+        if !(self.noise_power.is_finite() && self.noise_power >= 0.0) {
+            return Err(format!(
+                "disturbance.noise_power must be non-negative, got {}",
+                self.noise_power
+            ));
+        }
+        let vectors = [
+            ("rate", self.rate),
+            ("a_load", self.a_load),
+            ("a_quad", self.a_quad),
+            ("constant_load_n", self.constant_load_n),
+            ("constant_quad_n", self.constant_quad_n),
+        ];
+        for (name, v) in vectors {
+            if v.iter().any(|x| !x.is_finite()) {
+                return Err(format!("disturbance.{name} must be finite, got {v:?}"));
+            }
+        }
+        if self.rate.iter().any(|&b| b < 0.0) {
+            return Err(format!(
+                "disturbance.rate must be non-negative, got {:?}",
+                self.rate
+            ));
+        }
+        for (i, imp) in self.impulses.iter().enumerate() {
+            if !imp.t_s.is_finite() || imp.impulse_ns.iter().any(|x| !x.is_finite()) {
+                return Err(format!("disturbance.impulses[{i}] must be finite"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The disturbance generator: call [`Disturbances::forces`] with non-decreasing times.
+#[derive(Clone, Debug)]
+pub struct Disturbances {
+    cfg: DisturbanceConfig,
+    rng: ChaCha8Rng,
+    /// Brownian states `d_L`, `d_Q` at `next_sample - T_s`.
+    d_load: Vector3<f64>,
+    d_quad: Vector3<f64>,
+    /// Held noise inputs `a ⊙ w` since the last sample.
+    u_load: Vector3<f64>,
+    u_quad: Vector3<f64>,
+    /// Time of the last sample [s].
+    sampled_at: f64,
+}
+
+impl Disturbances {
+    pub fn new(cfg: &DisturbanceConfig) -> Self {
+        let mut d = Disturbances {
+            cfg: cfg.clone(),
+            rng: ChaCha8Rng::seed_from_u64(cfg.seed),
+            d_load: Vector3::zeros(),
+            d_quad: Vector3::zeros(),
+            u_load: Vector3::zeros(),
+            u_quad: Vector3::zeros(),
+            sampled_at: 0.0,
+        };
+        d.draw();
+        d
+    }
+
+    fn draw(&mut self) {
+        let sigma = self.cfg.noise_power.sqrt();
+        let mut gauss = || -> f64 { StandardNormal.sample(&mut self.rng) };
+        let w_l = Vector3::new(gauss(), gauss(), gauss()) * sigma;
+        let w_q = Vector3::new(gauss(), gauss(), gauss()) * sigma;
+        self.u_load = Vector3::from(self.cfg.a_load).component_mul(&w_l);
+        self.u_quad = Vector3::from(self.cfg.a_quad).component_mul(&w_q);
+    }
+
+    /// Exact solution of `ḋ = (-d + u) ⊙ β` over `h` with `u` held.
+    fn filter(&self, d: &Vector3<f64>, u: &Vector3<f64>, h: f64) -> Vector3<f64> {
+        Vector3::from_fn(|i, _| {
+            let decay = (-self.cfg.rate[i] * h).exp();
+            d[i] * decay + u[i] * (1.0 - decay)
+        })
+    }
+
+    /// The Brownian forces `(d_L, d_Q)` at time `t` [N].
+    pub fn brownian_at(&mut self, t: f64) -> (Vector3<f64>, Vector3<f64>) {
+        if !self.cfg.brownian {
+            return (Vector3::zeros(), Vector3::zeros());
+        }
+        let ts = self.cfg.sample_time_s;
+        while t >= self.sampled_at + ts {
+            self.d_load = self.filter(&self.d_load, &self.u_load, ts);
+            self.d_quad = self.filter(&self.d_quad, &self.u_quad, ts);
+            self.sampled_at += ts;
+            self.draw();
+        }
+        let h = t - self.sampled_at;
+        (
+            self.filter(&self.d_load, &self.u_load, h),
+            self.filter(&self.d_quad, &self.u_quad, h),
+        )
+    }
+
+    /// All external forces to hold over the plant step `[t, t + dt)` [N].
+    pub fn forces(&mut self, t: f64, dt: f64) -> ExternalForces {
+        let (mut load, mut quad) = self.brownian_at(t);
+        load += Vector3::from(self.cfg.constant_load_n);
+        quad += Vector3::from(self.cfg.constant_quad_n);
+        for imp in &self.cfg.impulses {
+            if imp.t_s >= t && imp.t_s < t + dt {
+                let f = Vector3::from(imp.impulse_ns) / dt;
+                match imp.body {
+                    Body::Load => load += f,
+                    Body::Quad => quad += f,
+                }
+            }
+        }
+        ExternalForces { load, quad }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn same_seed_same_sequence_other_seed_other_sequence() {
+        let cfg = DisturbanceConfig::default();
+        let mut a = Disturbances::new(&cfg);
+        let mut b = Disturbances::new(&cfg);
+        let mut c = Disturbances::new(&DisturbanceConfig {
+            seed: 2,
+            ..cfg.clone()
+        });
+        for i in 0..100 {
+            let t = i as f64 * 1e-3;
+            let (fa, fb, fc) = (a.forces(t, 1e-3), b.forces(t, 1e-3), c.forces(t, 1e-3));
+            assert_eq!(fa, fb);
+            if i > 1 {
+                assert_ne!(fa, fc);
+            }
+        }
+    }
+
+    /// Stationary variance of the sampled filter: `σ² a² (1-e^{-βT})² / (1-e^{-2βT})`.
+    #[test]
+    fn brownian_variance_matches_the_discrete_filter_theory() {
+        let cfg = DisturbanceConfig::default();
+        let mut d = Disturbances::new(&cfg);
+        let n = 400_000;
+        let mut sum2 = Vector3::zeros();
+        for i in 0..n {
+            let (l, _) = d.brownian_at(i as f64 * 1e-3);
+            if i > 1000 {
+                sum2 += l.component_mul(&l);
+            }
+        }
+        let var = sum2 / (n - 1001) as f64;
+        for k in 0..3 {
+            let e = (-cfg.rate[k] * 1e-3f64).exp();
+            let theory =
+                cfg.noise_power * cfg.a_load[k].powi(2) * (1.0 - e).powi(2) / (1.0 - e * e);
+            assert!(
+                (var[k] / theory - 1.0).abs() < 0.05,
+                "component {k}: {} vs {}",
+                var[k],
+                theory
+            );
+        }
+    }
+
+    #[test]
+    fn impulse_lands_in_exactly_one_step() {
+        let cfg = DisturbanceConfig {
+            brownian: false,
+            impulses: vec![Impulse {
+                t_s: 0.0105,
+                body: Body::Load,
+                impulse_ns: [0.1, 0.0, 0.0],
+            }],
+            ..Default::default()
+        };
+        let mut d = Disturbances::new(&cfg);
+        let dt = 1e-3;
+        let total: f64 = (0..100)
+            .map(|i| d.forces(i as f64 * dt, dt).load.x * dt)
+            .sum();
+        assert!((total - 0.1).abs() < 1e-15);
+    }
+}

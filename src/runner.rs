@@ -1,0 +1,248 @@
+//! The closed loop: the controller sampled at its control period (zero-order hold) over a plant
+//! integrated at its own step, with disturbances; a log sample per control step; metrics over
+//! a steady-state window.
+
+use crate::disturbance::Disturbances;
+use crate::plant::{ExternalForces, Plant};
+use controller::trajectory::feasibility_p;
+use controller::{Command, Controller, Diagnostics, ModelParams, Trajectory};
+use nalgebra::Vector3;
+use serde::Serialize;
+use std::time::Instant;
+
+/// Timing of a closed-loop run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RunConfig {
+    /// Simulated time [s].
+    pub duration_s: f64,
+    /// Steady-state window `[from, to]` [s] for the metrics.
+    pub window_s: [f64; 2],
+    /// Controller period [s] (commands held between updates).
+    pub control_period_s: f64,
+    /// Plant integration step [s]; the control period must be a whole multiple of it.
+    pub plant_dt_s: f64,
+    /// The run is stopped as diverged when `‖e_p‖` exceeds this [m].
+    pub divergence_bound_m: f64,
+}
+
+/// One logged control step. Vectors in the paper's frame (`e3` down).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Sample {
+    /// Time [s].
+    pub t: f64,
+    /// Reference `p_d` [m] and `ṗ_d` [m/s].
+    pub p_d: Vector3<f64>,
+    pub v_d: Vector3<f64>,
+    /// Load and quadrotor positions [m] and load velocity [m/s].
+    pub p_l: Vector3<f64>,
+    pub p_q: Vector3<f64>,
+    pub v_l: Vector3<f64>,
+    /// Desired quadrotor position `p_d + ℓ n_d` [m] (ℓ as the controller believes it).
+    pub p_q_desired: Vector3<f64>,
+    /// `‖e_p‖` [m] and `‖p_Q - p_Qd‖` [m].
+    pub load_error: f64,
+    pub quad_error: f64,
+    /// Cable angle from vertical `θ = arccos(-nᵀe3)` [deg] and cable rate `‖ω‖` [deg/s].
+    pub cable_angle_deg: f64,
+    pub cable_rate_deg_s: f64,
+    /// Lowest cable tension over the plant steps until the next sample [N].
+    pub tension: f64,
+    /// Definition 1's `P(t)` of the reference (true parameters).
+    pub feasibility_p: f64,
+    pub command: Command,
+    pub diagnostics: Diagnostics,
+    /// External forces applied at this step [N].
+    pub forces: ExternalForces,
+}
+
+/// What `summary.json` holds.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct Summary {
+    pub scenario: String,
+    pub plant: String,
+    pub controller: String,
+    pub duration_s: f64,
+    pub window_s: [f64; 2],
+    /// Over the window: `‖e_p‖` of the load [m].
+    pub mean_load_error_m: f64,
+    pub rms_load_error_m: f64,
+    pub max_load_error_m: f64,
+    /// Over the window: `‖p_Q - (p_d + ℓ n_d)‖` [m].
+    pub mean_quad_error_m: f64,
+    pub rms_quad_error_m: f64,
+    pub max_quad_error_m: f64,
+    /// Over the window: lowest cable tension [N], largest cable angle [deg], largest `P(t)`.
+    pub min_tension_n: f64,
+    pub max_cable_angle_deg: f64,
+    pub max_feasibility_p: f64,
+    /// Lowest cable tension over the whole run, transient included [N].
+    pub min_tension_whole_run_n: f64,
+    pub diverged: bool,
+    pub diverged_at_s: Option<f64>,
+    pub divergence_reason: Option<String>,
+    /// Control steps taken.
+    pub steps: usize,
+    pub wall_time_s: f64,
+}
+
+/// A finished run: the log and its summary.
+#[derive(Clone, Debug)]
+pub struct RunOutput {
+    pub samples: Vec<Sample>,
+    pub summary: Summary,
+}
+
+/// Labels for the summary.
+#[derive(Clone, Debug, Default)]
+pub struct RunLabels {
+    pub scenario: String,
+    pub plant: String,
+    pub controller: String,
+}
+
+/// Everything a closed-loop run needs.
+pub struct ClosedLoop<'a> {
+    pub plant: &'a mut dyn Plant,
+    pub controller: &'a mut dyn Controller,
+    pub trajectory: &'a dyn Trajectory,
+    pub disturbances: &'a mut Disturbances,
+    /// True parameters (for `P(t)`).
+    pub true_model: ModelParams,
+    /// Cable length the controller believes (for `p_Qd = p_d + ℓ n_d`).
+    pub believed_ell: f64,
+    pub config: RunConfig,
+    pub labels: RunLabels,
+}
+
+impl ClosedLoop<'_> {
+    /// Run to the end or to divergence.
+    pub fn run(self) -> RunOutput {
+        let start = Instant::now();
+        let cfg = self.config;
+        let substeps = (cfg.control_period_s / cfg.plant_dt_s).round().max(1.0) as usize;
+        let n_steps = (cfg.duration_s / cfg.control_period_s).round() as usize;
+        let mut samples = Vec::with_capacity(n_steps + 1);
+        let mut diverged: Option<(f64, String)> = None;
+        for i in 0..=n_steps {
+            let t = i as f64 * cfg.control_period_s;
+            let m = self.plant.measurement();
+            if let Some(field) = m.first_non_finite() {
+                diverged = Some((t, format!("plant state not finite ({field})")));
+                break;
+            }
+            let reference = self.trajectory.sample(t);
+            let out = match self.controller.update(t, &m, &reference) {
+                Ok(out) => out,
+                Err(e) => {
+                    diverged = Some((t, format!("controller: {e}")));
+                    break;
+                }
+            };
+            let d = &out.diagnostics;
+            let p_q_desired = reference.p[0] + d.n_d * self.believed_ell;
+            let mut sample = Sample {
+                t,
+                p_d: reference.p[0],
+                v_d: reference.p[1],
+                p_l: m.load_position,
+                p_q: m.quad_position,
+                v_l: m.load_velocity,
+                p_q_desired,
+                load_error: d.e_p.norm(),
+                quad_error: (m.quad_position - p_q_desired).norm(),
+                cable_angle_deg: (-d.n.z).clamp(-1.0, 1.0).acos().to_degrees(),
+                cable_rate_deg_s: d.omega.norm().to_degrees(),
+                tension: f64::INFINITY,
+                feasibility_p: feasibility_p(&reference, &self.true_model),
+                command: out.command,
+                diagnostics: *d,
+                forces: ExternalForces::default(),
+            };
+            if sample.load_error > cfg.divergence_bound_m {
+                diverged = Some((
+                    t,
+                    format!("load error {:.3} m above the bound", sample.load_error),
+                ));
+                samples.push(sample);
+                break;
+            }
+            if i < n_steps {
+                for k in 0..substeps {
+                    let ts = t + k as f64 * cfg.plant_dt_s;
+                    let forces = self.disturbances.forces(ts, cfg.plant_dt_s);
+                    if k == 0 {
+                        sample.forces = forces;
+                    }
+                    self.plant.step(&out.command, &forces, cfg.plant_dt_s);
+                    sample.tension = sample.tension.min(self.plant.tension());
+                }
+            } else {
+                sample.tension = self.plant.tension();
+            }
+            samples.push(sample);
+        }
+        let summary = summarize(
+            &samples,
+            &cfg,
+            &self.labels,
+            diverged,
+            start.elapsed().as_secs_f64(),
+        );
+        RunOutput { samples, summary }
+    }
+}
+
+fn summarize(
+    samples: &[Sample],
+    cfg: &RunConfig,
+    labels: &RunLabels,
+    diverged: Option<(f64, String)>,
+    wall: f64,
+) -> Summary {
+    let [from, to] = cfg.window_s;
+    let win: Vec<&Sample> = samples
+        .iter()
+        .filter(|s| s.t >= from && s.t <= to)
+        .collect();
+    let n = win.len().max(1) as f64;
+    let stat = |f: &dyn Fn(&Sample) -> f64| {
+        let mean = win.iter().map(|s| f(s)).sum::<f64>() / n;
+        let rms = (win.iter().map(|s| f(s).powi(2)).sum::<f64>() / n).sqrt();
+        let max = win.iter().map(|s| f(s)).fold(f64::NAN, f64::max);
+        (mean, rms, max)
+    };
+    let (mean_l, rms_l, max_l) = stat(&|s| s.load_error);
+    let (mean_q, rms_q, max_q) = stat(&|s| s.quad_error);
+    let min_tension = win.iter().map(|s| s.tension).fold(f64::NAN, f64::min);
+    let (diverged_at_s, divergence_reason) = match diverged {
+        Some((t, why)) => (Some(t), Some(why)),
+        None => (None, None),
+    };
+    let no_window = win.is_empty();
+    let or_nan = |x: f64| if no_window { f64::NAN } else { x };
+    Summary {
+        scenario: labels.scenario.clone(),
+        plant: labels.plant.clone(),
+        controller: labels.controller.clone(),
+        duration_s: cfg.duration_s,
+        window_s: cfg.window_s,
+        mean_load_error_m: or_nan(mean_l),
+        rms_load_error_m: or_nan(rms_l),
+        max_load_error_m: max_l,
+        mean_quad_error_m: or_nan(mean_q),
+        rms_quad_error_m: or_nan(rms_q),
+        max_quad_error_m: max_q,
+        min_tension_n: min_tension,
+        max_cable_angle_deg: win
+            .iter()
+            .map(|s| s.cable_angle_deg)
+            .fold(f64::NAN, f64::max),
+        max_feasibility_p: win.iter().map(|s| s.feasibility_p).fold(f64::NAN, f64::max),
+        min_tension_whole_run_n: samples.iter().map(|s| s.tension).fold(f64::NAN, f64::min),
+        diverged: diverged_at_s.is_some(),
+        diverged_at_s,
+        divergence_reason,
+        steps: samples.len(),
+        wall_time_s: wall,
+    }
+}

@@ -1,0 +1,400 @@
+//! Scenarios as data: a JSON file (or a built-in from `scenarios/`) describes a whole run;
+//! `--set key=value` overrides any field by its dotted path.
+
+use crate::disturbance::{DisturbanceConfig, Disturbances};
+use crate::plant::Plant;
+use crate::plant::analytic::{InitialState, PaperPlant};
+use crate::runner::{ClosedLoop, RunConfig, RunLabels, RunOutput};
+use controller::math::exp_so3;
+use controller::trajectory::{ConstantSpeed, FigureEight, Hover, Line, Viviani};
+use controller::{
+    Controller, Gains, LawOptions, ModelParams, Trajectory, UdeController, UdeParams,
+};
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+
+include!(concat!(env!("OUT_DIR"), "/scenarios.rs"));
+
+/// Which plant flies the scenario.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum PlantKind {
+    /// The paper's model of Sec. III (eqs 3-5).
+    #[default]
+    Analytic,
+}
+
+impl PlantKind {
+    pub fn name(&self) -> &'static str {
+        match self {
+            PlantKind::Analytic => "analytic",
+        }
+    }
+}
+
+impl std::str::FromStr for PlantKind {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        serde_json::from_value(Value::String(s.to_string()))
+            .map_err(|_| format!("unknown plant '{s}' (known: analytic)"))
+    }
+}
+
+/// The plant and its **true** parameters.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct PlantConfig {
+    pub kind: PlantKind,
+    pub model: ModelParams,
+}
+
+/// Which controller flies the scenario.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum ControllerKind {
+    /// The UDE-based law of Sec. IV (design.md §8).
+    #[default]
+    Ude,
+}
+
+/// The controller and what it believes.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct ControllerConfig {
+    pub kind: ControllerKind,
+    /// Masses, cable length and `g` the controller is told (may differ from the plant's).
+    pub model: ModelParams,
+    pub gains: Gains,
+    pub options: LawOptions,
+    /// `ψ_d` [rad].
+    pub yaw_d: f64,
+}
+
+/// The load reference.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum TrajectoryConfig {
+    /// Hold `position` [m].
+    Hover { position: [f64; 3] },
+    /// `start + velocity t` [m].
+    Line { start: [f64; 3], velocity: [f64; 3] },
+    /// The spherical Lissajous (26) at speed `v_d` [m/s], shifted by `offset` [m].
+    Lissajous { v_d: f64, offset: [f64; 3] },
+    /// The curve of Sec. VII-B4 at speed `v_d` [m/s], shifted by `offset` [m].
+    FigureEight { v_d: f64, offset: [f64; 3] },
+}
+
+impl TrajectoryConfig {
+    pub fn build(&self) -> Box<dyn Trajectory> {
+        match *self {
+            TrajectoryConfig::Hover { position } => Box::new(Hover {
+                position: position.into(),
+            }),
+            TrajectoryConfig::Line { start, velocity } => Box::new(Line {
+                start: start.into(),
+                velocity: velocity.into(),
+            }),
+            TrajectoryConfig::Lissajous { v_d, offset } => {
+                Box::new(ConstantSpeed::new(Viviani, v_d, offset.into()))
+            }
+            TrajectoryConfig::FigureEight { v_d, offset } => {
+                Box::new(ConstantSpeed::new(FigureEight, v_d, offset.into()))
+            }
+        }
+    }
+}
+
+/// Initial state; defaults are the paper's (Sec. VI).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct InitialConfig {
+    /// `p_L(0)` [m]. Default [0.5, 0, -1].
+    pub load_position: [f64; 3],
+    /// `v_L(0)` [m/s]. Default 0.
+    pub load_velocity: [f64; 3],
+    /// `n(0)`. Default [0, 0, -1] (quadrotor straight above).
+    pub cable_direction: [f64; 3],
+    /// `ω(0)` [rad/s]. Default 0.
+    pub cable_rate: [f64; 3],
+    /// Initial yaw [rad] (`R(0)` a rotation about `e3`). Default 0.
+    pub yaw: f64,
+}
+
+impl Default for InitialConfig {
+    fn default() -> Self {
+        InitialConfig {
+            load_position: [0.5, 0.0, -1.0],
+            load_velocity: [0.0; 3],
+            cable_direction: [0.0, 0.0, -1.0],
+            cable_rate: [0.0; 3],
+            yaw: 0.0,
+        }
+    }
+}
+
+impl InitialConfig {
+    pub fn state(&self) -> InitialState {
+        InitialState {
+            load_position: self.load_position.into(),
+            load_velocity: self.load_velocity.into(),
+            cable_direction: self.cable_direction.into(),
+            cable_rate: self.cable_rate.into(),
+            attitude: exp_so3(&Vector3::new(0.0, 0.0, self.yaw)),
+        }
+    }
+}
+
+fn default_period() -> f64 {
+    1e-3
+}
+fn default_bound() -> f64 {
+    50.0
+}
+
+/// A whole run, as data.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    /// Simulated time [s].
+    pub duration_s: f64,
+    /// Steady-state window `[from, to]` [s].
+    pub window_s: [f64; 2],
+    /// Controller period [s]. Default 1e-3.
+    #[serde(default = "default_period")]
+    pub control_period_s: f64,
+    /// Plant step [s]. Default 1e-3.
+    #[serde(default = "default_period")]
+    pub plant_dt_s: f64,
+    /// Stop as diverged above this load error [m]. Default 50.
+    #[serde(default = "default_bound")]
+    pub divergence_bound_m: f64,
+    #[serde(default)]
+    pub plant: PlantConfig,
+    #[serde(default)]
+    pub controller: ControllerConfig,
+    pub trajectory: TrajectoryConfig,
+    #[serde(default)]
+    pub initial: InitialConfig,
+    #[serde(default)]
+    pub disturbance: DisturbanceConfig,
+}
+
+/// The names of the built-in scenarios.
+pub fn builtin_names() -> Vec<&'static str> {
+    BUILTIN.iter().map(|(n, _)| *n).collect()
+}
+
+/// A scenario from a built-in name or a file path, with `key=value` overrides applied.
+pub fn load(name_or_path: &str, sets: &[String]) -> Result<Scenario, String> {
+    let (text, origin) = if let Some((_, text)) = BUILTIN.iter().find(|(n, _)| *n == name_or_path) {
+        (
+            text.to_string(),
+            format!("built-in scenario '{name_or_path}'"),
+        )
+    } else if std::path::Path::new(name_or_path).is_file() {
+        let text = std::fs::read_to_string(name_or_path)
+            .map_err(|e| format!("cannot read {name_or_path}: {e}"))?;
+        (text, format!("file {name_or_path}"))
+    } else {
+        return Err(format!(
+            "no scenario named '{name_or_path}' and no such file (built-in: {})",
+            builtin_names().join(", ")
+        ));
+    };
+    parse(&text, sets).map_err(|e| format!("{origin}: {e}"))
+}
+
+/// Parse scenario JSON and apply overrides.
+pub fn parse(text: &str, sets: &[String]) -> Result<Scenario, String> {
+    let de = &mut serde_json::Deserializer::from_str(text);
+    let base: Scenario = serde_path_to_error::deserialize(de)
+        .map_err(|e| format!("at '{}': {}", e.path(), e.inner()))?;
+    if sets.is_empty() {
+        base.validate()?;
+        return Ok(base);
+    }
+    // Overrides act on the scenario with every default written out, so every field has a path.
+    let mut value = serde_json::to_value(&base).map_err(|e| e.to_string())?;
+    for set in sets {
+        apply_set(&mut value, set)?;
+    }
+    let s: Scenario = serde_path_to_error::deserialize(value)
+        .map_err(|e| format!("after --set, at '{}': {}", e.path(), e.inner()))?;
+    s.validate()?;
+    Ok(s)
+}
+
+/// Apply one `dotted.key=value` (value parsed as JSON, else taken as a string).
+pub fn apply_set(root: &mut Value, set: &str) -> Result<(), String> {
+    let (key, raw) = set
+        .split_once('=')
+        .ok_or_else(|| format!("--set '{set}': expected key=value"))?;
+    let key = key.trim();
+    let new: Value =
+        serde_json::from_str(raw.trim()).unwrap_or_else(|_| Value::String(raw.trim().to_string()));
+    let mut node = root;
+    let parts: Vec<&str> = key.split('.').collect();
+    for (i, part) in parts.iter().enumerate() {
+        let here = parts[..i].join(".");
+        node = match node {
+            Value::Object(map) => {
+                let known: Vec<String> = map.keys().cloned().collect();
+                map.get_mut(*part).ok_or_else(|| {
+                    format!(
+                        "unknown key '{key}': '{}' has no field '{part}' (fields: {})",
+                        if here.is_empty() { "scenario" } else { &here },
+                        known.join(", ")
+                    )
+                })?
+            }
+            Value::Array(items) => {
+                let len = items.len();
+                part.parse::<usize>()
+                    .ok()
+                    .and_then(|idx| items.get_mut(idx))
+                    .ok_or_else(|| format!("unknown key '{key}': '{here}' is a list of {len}; '{part}' is not an index into it"))?
+            }
+            _ => {
+                return Err(format!(
+                    "unknown key '{key}': '{here}' is a value, not a group"
+                ));
+            }
+        };
+    }
+    *node = new;
+    Ok(())
+}
+
+impl Scenario {
+    /// Checks the values serde cannot: each error names the field.
+    pub fn validate(&self) -> Result<(), String> {
+        let positive = [
+            ("duration_s", self.duration_s),
+            ("control_period_s", self.control_period_s),
+            ("plant_dt_s", self.plant_dt_s),
+            ("divergence_bound_m", self.divergence_bound_m),
+        ];
+        for (name, v) in positive {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(format!("{name} must be finite and positive, got {v}"));
+            }
+        }
+        let ratio = self.control_period_s / self.plant_dt_s;
+        if (ratio - ratio.round()).abs() > 1e-9 || ratio.round() < 1.0 {
+            return Err(format!(
+                "control_period_s ({}) must be a whole multiple of plant_dt_s ({})",
+                self.control_period_s, self.plant_dt_s
+            ));
+        }
+        let [a, b] = self.window_s;
+        if !(a.is_finite() && b.is_finite() && 0.0 <= a && a < b && b <= self.duration_s + 1e-9) {
+            return Err(format!(
+                "window_s must satisfy 0 <= from < to <= duration_s, got {:?}",
+                self.window_s
+            ));
+        }
+        self.plant
+            .model
+            .validate()
+            .map_err(|e| format!("plant.model: {e}"))?;
+        self.controller
+            .model
+            .validate()
+            .map_err(|e| format!("controller.model: {e}"))?;
+        self.controller
+            .gains
+            .validate()
+            .map_err(|e| format!("controller.gains: {e}"))?;
+        self.disturbance.validate()?;
+        let finite3 = |v: &[f64; 3]| v.iter().all(|x| x.is_finite());
+        let traj_ok = match &self.trajectory {
+            TrajectoryConfig::Hover { position } => finite3(position),
+            TrajectoryConfig::Line { start, velocity } => finite3(start) && finite3(velocity),
+            TrajectoryConfig::Lissajous { v_d, offset }
+            | TrajectoryConfig::FigureEight { v_d, offset } => {
+                v_d.is_finite() && *v_d >= 0.0 && finite3(offset)
+            }
+        };
+        if !traj_ok {
+            return Err("trajectory: values must be finite (and v_d non-negative)".into());
+        }
+        let i = &self.initial;
+        if !(finite3(&i.load_position)
+            && finite3(&i.load_velocity)
+            && finite3(&i.cable_rate)
+            && i.yaw.is_finite())
+        {
+            return Err("initial: values must be finite".into());
+        }
+        let n = Vector3::from(i.cable_direction);
+        if !(n.iter().all(|x| x.is_finite()) && n.norm() > 1e-9) {
+            return Err(format!(
+                "initial.cable_direction must be a non-zero vector, got {:?}",
+                i.cable_direction
+            ));
+        }
+        Ok(())
+    }
+
+    pub fn ude_params(&self) -> UdeParams {
+        let c = &self.controller;
+        UdeParams {
+            model: c.model,
+            gains: c.gains,
+            options: c.options,
+            yaw_d: c.yaw_d,
+        }
+    }
+
+    pub fn run_config(&self) -> RunConfig {
+        RunConfig {
+            duration_s: self.duration_s,
+            window_s: self.window_s,
+            control_period_s: self.control_period_s,
+            plant_dt_s: self.plant_dt_s,
+            divergence_bound_m: self.divergence_bound_m,
+        }
+    }
+
+    pub fn build_plant(&self) -> Box<dyn Plant> {
+        match self.plant.kind {
+            PlantKind::Analytic => {
+                Box::new(PaperPlant::new(self.plant.model, &self.initial.state()))
+            }
+        }
+    }
+
+    pub fn build_controller(&self) -> Box<dyn Controller> {
+        match self.controller.kind {
+            ControllerKind::Ude => Box::new(UdeController::new(self.ude_params())),
+        }
+    }
+
+    /// Run the scenario in memory.
+    pub fn run(&self) -> RunOutput {
+        let mut plant = self.build_plant();
+        let mut controller = self.build_controller();
+        let trajectory = self.trajectory.build();
+        let mut disturbances = Disturbances::new(&self.disturbance);
+        let controller_name = controller.name().to_string();
+        ClosedLoop {
+            plant: plant.as_mut(),
+            controller: controller.as_mut(),
+            trajectory: trajectory.as_ref(),
+            disturbances: &mut disturbances,
+            true_model: self.plant.model,
+            believed_ell: self.controller.model.ell,
+            config: self.run_config(),
+            labels: RunLabels {
+                scenario: self.name.clone(),
+                plant: self.plant.kind.name().into(),
+                controller: controller_name,
+            },
+        }
+        .run()
+    }
+}
