@@ -1,0 +1,96 @@
+//! The `qsls` binary as a user runs it.
+
+use std::process::Command;
+
+fn qsls(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_qsls"))
+        .args(args)
+        .output()
+        .expect("qsls runs")
+}
+
+#[test]
+fn run_writes_timeseries_and_summary_with_the_documented_fields() {
+    let dir = std::env::temp_dir().join(format!("qsls-cli-{}", std::process::id()));
+    let out = qsls(&[
+        "run",
+        "hover",
+        "--out",
+        dir.to_str().unwrap(),
+        "--set",
+        "duration_s=2",
+        "--set",
+        "window_s=[1,2]",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(String::from_utf8_lossy(&out.stdout).contains("mean load error"));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    for key in [
+        "scenario",
+        "plant",
+        "controller",
+        "duration_s",
+        "window_s",
+        "mean_load_error_m",
+        "rms_load_error_m",
+        "max_load_error_m",
+        "mean_quad_error_m",
+        "min_tension_n",
+        "max_cable_angle_deg",
+        "max_feasibility_p",
+        "diverged",
+        "diverged_at_s",
+        "steps",
+        "wall_time_s",
+    ] {
+        assert!(summary.get(key).is_some(), "summary.json lacks {key}");
+    }
+    assert_eq!(summary["steps"], 2001);
+    let csv = std::fs::read_to_string(dir.join("timeseries.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert!(
+        header.starts_with("t_s,p_d_x_m")
+            && header.contains("load_error_m")
+            && header.contains("tension_n")
+    );
+    assert_eq!(
+        csv.lines().count(),
+        2002,
+        "one row per control step plus the header"
+    );
+}
+
+#[test]
+fn bad_input_exits_with_code_2_and_says_why() {
+    for (args, needle) in [
+        (
+            vec!["run", "hover", "--set", "controller.gains.nope=1"],
+            "controller.gains.nope",
+        ),
+        (
+            vec!["run", "hover", "--set", "duration_s=abc"],
+            "duration_s",
+        ),
+        (vec!["run", "/no/such/file.json"], "no scenario named"),
+    ] {
+        let out = qsls(&args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn list_names_the_builtin_scenarios() {
+    let out = qsls(&["list"]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    for name in ["hover", "sim-lissajous", "sim-line-nodist"] {
+        assert!(text.contains(name), "{text}");
+    }
+}
