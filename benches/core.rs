@@ -1,1 +1,54 @@
-fn main() {}
+//! Criterion benchmarks: one controller update, one plant step, a whole 60 s `sim-lissajous`.
+
+use controller::trajectory::{ConstantSpeed, Viviani};
+use controller::{Controller, ModelParams, Trajectory, UdeController, UdeParams};
+use criterion::{Criterion, criterion_group, criterion_main};
+use nalgebra::Vector3;
+use qsls::plant::analytic::{InitialState, PaperPlant};
+use qsls::plant::{ExternalForces, Plant};
+use std::hint::black_box;
+use std::time::Duration;
+
+fn controller_update(c: &mut Criterion) {
+    let traj = ConstantSpeed::new(Viviani, 0.5, Vector3::zeros());
+    let plant = PaperPlant::new(ModelParams::default(), &InitialState::default());
+    let m = plant.measurement();
+    let reference = traj.sample(1.0);
+    let mut ctl = UdeController::new(UdeParams::default());
+    ctl.update(0.0, &m, &reference).unwrap();
+    let mut t = 0.0;
+    c.bench_function("controller_update", |b| {
+        b.iter(|| {
+            t += 1e-3;
+            black_box(ctl.update(t, black_box(&m), black_box(&reference)).unwrap())
+        })
+    });
+    c.bench_function("trajectory_sample_lissajous", |b| {
+        b.iter(|| black_box(traj.sample(black_box(12.345))))
+    });
+}
+
+fn plant_step(c: &mut Criterion) {
+    let mut plant = PaperPlant::new(ModelParams::default(), &InitialState::default());
+    let cmd = controller::Command {
+        thrust: 2.55,
+        body_rates: Vector3::new(0.01, -0.02, 0.0),
+    };
+    let f = ExternalForces::default();
+    c.bench_function("plant_step_analytic", |b| {
+        b.iter(|| plant.step(black_box(&cmd), black_box(&f), 1e-4))
+    });
+}
+
+fn whole_run(c: &mut Criterion) {
+    let s = qsls::scenario::load("sim-lissajous", &[]).unwrap();
+    let mut g = c.benchmark_group("whole_run");
+    g.sample_size(10).measurement_time(Duration::from_secs(10));
+    g.bench_function("sim_lissajous_60s_1khz", |b| {
+        b.iter(|| black_box(s.run().summary.mean_load_error_m))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, controller_update, plant_step, whole_run);
+criterion_main!(benches);

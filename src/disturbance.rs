@@ -125,8 +125,10 @@ pub struct Disturbances {
     /// Held noise inputs `a ⊙ w` since the last sample.
     u_load: Vector3<f64>,
     u_quad: Vector3<f64>,
-    /// Time of the last sample [s].
-    sampled_at: f64,
+    /// Samples drawn so far; the last one at `(samples - 1) T_s`.
+    samples: u64,
+    /// `e^{-β T_s}`, per component.
+    decay: Vector3<f64>,
 }
 
 impl Disturbances {
@@ -138,7 +140,8 @@ impl Disturbances {
             d_quad: Vector3::zeros(),
             u_load: Vector3::zeros(),
             u_quad: Vector3::zeros(),
-            sampled_at: 0.0,
+            samples: 0,
+            decay: Vector3::from_fn(|i, _| (-cfg.rate[i] * cfg.sample_time_s).exp()),
         };
         d.draw();
         d
@@ -153,12 +156,9 @@ impl Disturbances {
         self.u_quad = Vector3::from(self.cfg.a_quad).component_mul(&w_q);
     }
 
-    /// Exact solution of `ḋ = (-d + u) ⊙ β` over `h` with `u` held.
-    fn filter(&self, d: &Vector3<f64>, u: &Vector3<f64>, h: f64) -> Vector3<f64> {
-        Vector3::from_fn(|i, _| {
-            let decay = (-self.cfg.rate[i] * h).exp();
-            d[i] * decay + u[i] * (1.0 - decay)
-        })
+    /// Exact solution of `ḋ = (-d + u) ⊙ β` over a step with decay `e^{-β h}`, `u` held.
+    fn filter(d: &Vector3<f64>, u: &Vector3<f64>, decay: &Vector3<f64>) -> Vector3<f64> {
+        d.component_mul(decay) + u.component_mul(&decay.map(|e| 1.0 - e))
     }
 
     /// The Brownian forces `(d_L, d_Q)` at time `t` [N].
@@ -167,16 +167,22 @@ impl Disturbances {
             return (Vector3::zeros(), Vector3::zeros());
         }
         let ts = self.cfg.sample_time_s;
-        while t >= self.sampled_at + ts {
-            self.d_load = self.filter(&self.d_load, &self.u_load, ts);
-            self.d_quad = self.filter(&self.d_quad, &self.u_quad, ts);
-            self.sampled_at += ts;
+        // index of the last sample at or before t (robust to round-off in t = i·dt)
+        let due = (t / ts + 1e-9).floor().max(0.0) as u64;
+        while self.samples < due {
+            self.d_load = Self::filter(&self.d_load, &self.u_load, &self.decay);
+            self.d_quad = Self::filter(&self.d_quad, &self.u_quad, &self.decay);
+            self.samples += 1;
             self.draw();
         }
-        let h = t - self.sampled_at;
+        let h = t - self.samples as f64 * ts;
+        if h <= 1e-9 * ts {
+            return (self.d_load, self.d_quad);
+        }
+        let decay = Vector3::from_fn(|i, _| (-self.cfg.rate[i] * h).exp());
         (
-            self.filter(&self.d_load, &self.u_load, h),
-            self.filter(&self.d_quad, &self.u_quad, h),
+            Self::filter(&self.d_load, &self.u_load, &decay),
+            Self::filter(&self.d_quad, &self.u_quad, &decay),
         )
     }
 

@@ -73,14 +73,14 @@ fn main() -> ExitCode {
             }
             let m = &run.summary;
             println!(
-                "{}: plant {} controller {}: mean load error {:.4} m (rms {:.4}, max {:.4}), mean quad error {:.4} m, min tension {:.3} N, max cable angle {:.1} deg, max P {:.4}, {}, {} steps in {:.2} s -> {}",
+                "{}: plant {} controller {}: mean load error {:.3} mm (rms {:.3}, max {:.3}), mean quad error {:.3} mm, min tension {:.3} N, max cable angle {:.1} deg, max P {:.4}, {}, {} steps in {:.2} s -> {}",
                 m.scenario,
                 m.plant,
                 m.controller,
-                m.mean_load_error_m,
-                m.rms_load_error_m,
-                m.max_load_error_m,
-                m.mean_quad_error_m,
+                m.mean_load_error_m * 1e3,
+                m.rms_load_error_m * 1e3,
+                m.max_load_error_m * 1e3,
+                m.mean_quad_error_m * 1e3,
                 m.min_tension_n,
                 m.max_cable_angle_deg,
                 m.max_feasibility_p,

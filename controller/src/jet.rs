@@ -16,7 +16,7 @@ use std::ops::{Add, Mul, Neg, Sub};
 /// Scalar jet with capacity `N` coefficients.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Jet<const N: usize> {
-    /// Taylor coefficients `f^(k)/k!`; entries at `k >= len` are zero and meaningless.
+    /// Taylor coefficients `f^(k)/k!`; entries at `k >= len` are meaningless.
     pub c: [f64; N],
     /// Number of exact coefficients.
     pub len: usize,
@@ -25,7 +25,7 @@ pub struct Jet<const N: usize> {
 /// 3-vector jet: Taylor coefficients are vectors.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct VJet<const N: usize> {
-    /// Taylor coefficients `f^(k)/k!`; entries at `k >= len` are zero and meaningless.
+    /// Taylor coefficients `f^(k)/k!`; entries at `k >= len` are meaningless.
     pub c: [Vector3<f64>; N],
     /// Number of exact coefficients.
     pub len: usize,
@@ -38,6 +38,7 @@ pub fn factorial(k: usize) -> f64 {
 
 impl<const N: usize> Jet<N> {
     /// A jet whose coefficients are all unknown.
+    #[inline]
     pub fn unknown() -> Self {
         Jet {
             c: [0.0; N],
@@ -45,18 +46,21 @@ impl<const N: usize> Jet<N> {
         }
     }
     /// A constant: exact to every order.
+    #[inline]
     pub fn constant(x: f64) -> Self {
         let mut c = [0.0; N];
         c[0] = x;
         Jet { c, len: N }
     }
     /// A known value whose derivatives are not (yet) known.
+    #[inline]
     pub fn value_only(x: f64) -> Self {
         let mut j = Self::constant(x);
         j.len = 1;
         j
     }
     /// The independent variable `t` around `t0`: `t0 + (t - t0)`.
+    #[inline]
     pub fn variable(t0: f64) -> Self {
         let mut j = Self::constant(t0);
         if N > 1 {
@@ -65,10 +69,12 @@ impl<const N: usize> Jet<N> {
         j
     }
     /// Value `f(t)`.
+    #[inline]
     pub fn value(&self) -> f64 {
         self.c[0]
     }
     /// The `k`-th time derivative `f^(k)(t)` (NaN if not known exactly).
+    #[inline]
     pub fn deriv(&self, k: usize) -> f64 {
         if k < self.len {
             self.c[k] * factorial(k)
@@ -78,6 +84,7 @@ impl<const N: usize> Jet<N> {
     }
     /// The jet of `ḟ`: one exact coefficient fewer (also for a constant, whose coefficients
     /// are bounded by the capacity `N`).
+    #[inline]
     pub fn d(&self) -> Self {
         let mut out = Self::unknown();
         out.len = self.len.saturating_sub(1);
@@ -87,6 +94,7 @@ impl<const N: usize> Jet<N> {
         out
     }
     /// Multiply by a plain number (keeps `len`).
+    #[inline]
     pub fn scale(&self, s: f64) -> Self {
         let mut out = *self;
         for k in 0..self.len {
@@ -95,6 +103,7 @@ impl<const N: usize> Jet<N> {
         out
     }
     /// `1/f`.
+    #[inline]
     pub fn recip(&self) -> Self {
         let mut y = Self::unknown();
         y.len = self.len;
@@ -109,6 +118,7 @@ impl<const N: usize> Jet<N> {
         y
     }
     /// `√f` (needs `f(t) > 0`).
+    #[inline]
     pub fn sqrt(&self) -> Self {
         let mut y = Self::unknown();
         y.len = self.len;
@@ -123,6 +133,7 @@ impl<const N: usize> Jet<N> {
         y
     }
     /// `(sin f, cos f)`.
+    #[inline]
     pub fn sin_cos(&self) -> (Self, Self) {
         let mut s = Self::unknown();
         let mut c = Self::unknown();
@@ -145,6 +156,7 @@ impl<const N: usize> Jet<N> {
         (s, c)
     }
     /// The jet truncated to at most `len` exact coefficients.
+    #[inline]
     pub fn truncated(&self, len: usize) -> Self {
         let mut out = *self;
         out.len = self.len.min(len);
@@ -157,6 +169,7 @@ impl<const N: usize> Jet<N> {
 
 impl<const N: usize> Add for Jet<N> {
     type Output = Self;
+    #[inline]
     fn add(self, o: Self) -> Self {
         let mut out = Self::unknown();
         out.len = self.len.min(o.len);
@@ -169,6 +182,7 @@ impl<const N: usize> Add for Jet<N> {
 
 impl<const N: usize> Sub for Jet<N> {
     type Output = Self;
+    #[inline]
     fn sub(self, o: Self) -> Self {
         self + (-o)
     }
@@ -176,6 +190,7 @@ impl<const N: usize> Sub for Jet<N> {
 
 impl<const N: usize> Neg for Jet<N> {
     type Output = Self;
+    #[inline]
     fn neg(self) -> Self {
         self.scale(-1.0)
     }
@@ -184,6 +199,7 @@ impl<const N: usize> Neg for Jet<N> {
 impl<const N: usize> Mul for Jet<N> {
     type Output = Self;
     /// Cauchy product.
+    #[inline]
     fn mul(self, o: Self) -> Self {
         let mut out = Self::unknown();
         out.len = self.len.min(o.len);
@@ -196,6 +212,7 @@ impl<const N: usize> Mul for Jet<N> {
 
 impl<const N: usize> Mul<f64> for Jet<N> {
     type Output = Self;
+    #[inline]
     fn mul(self, s: f64) -> Self {
         self.scale(s)
     }
@@ -203,6 +220,7 @@ impl<const N: usize> Mul<f64> for Jet<N> {
 
 impl<const N: usize> VJet<N> {
     /// A vector jet whose coefficients are all unknown.
+    #[inline]
     pub fn unknown() -> Self {
         VJet {
             c: [Vector3::zeros(); N],
@@ -210,18 +228,21 @@ impl<const N: usize> VJet<N> {
         }
     }
     /// A constant vector: exact to every order.
+    #[inline]
     pub fn constant(x: Vector3<f64>) -> Self {
         let mut c = [Vector3::zeros(); N];
         c[0] = x;
         VJet { c, len: N }
     }
     /// A known value whose derivatives are not (yet) known.
+    #[inline]
     pub fn value_only(x: Vector3<f64>) -> Self {
         let mut j = Self::constant(x);
         j.len = 1;
         j
     }
     /// From time derivatives `[f, ḟ, f̈, ...]` (exact as far as given, up to `N`).
+    #[inline]
     pub fn from_derivs(d: &[Vector3<f64>]) -> Self {
         let mut j = Self::unknown();
         j.len = d.len().min(N);
@@ -231,6 +252,7 @@ impl<const N: usize> VJet<N> {
         j
     }
     /// From three scalar jets (components).
+    #[inline]
     pub fn from_components(x: &Jet<N>, y: &Jet<N>, z: &Jet<N>) -> Self {
         let mut j = Self::unknown();
         j.len = x.len.min(y.len).min(z.len);
@@ -240,10 +262,12 @@ impl<const N: usize> VJet<N> {
         j
     }
     /// Value `f(t)`.
+    #[inline]
     pub fn value(&self) -> Vector3<f64> {
         self.c[0]
     }
     /// The `k`-th time derivative (NaNs if not known exactly).
+    #[inline]
     pub fn deriv(&self, k: usize) -> Vector3<f64> {
         if k < self.len {
             self.c[k] * factorial(k)
@@ -252,6 +276,7 @@ impl<const N: usize> VJet<N> {
         }
     }
     /// The jet of `ḟ`: one exact coefficient fewer.
+    #[inline]
     pub fn d(&self) -> Self {
         let mut out = Self::unknown();
         out.len = self.len.saturating_sub(1);
@@ -262,6 +287,7 @@ impl<const N: usize> VJet<N> {
     }
     /// The state jet `x` with `x(t) = x0` and `ẋ = rate`: one exact coefficient more than
     /// `rate`, at most `cap` (≤ N).
+    #[inline]
     pub fn integrate(x0: Vector3<f64>, rate: &Self, cap: usize) -> Self {
         let mut out = Self::unknown();
         out.len = (rate.len + 1).min(cap).min(N);
@@ -272,14 +298,15 @@ impl<const N: usize> VJet<N> {
         out
     }
     /// Multiply by a plain number (keeps `len`).
+    #[inline]
     pub fn scale(&self, s: f64) -> Self {
-        let mut out = *self;
-        for k in 0..self.len {
-            out.c[k] *= s;
+        VJet {
+            c: std::array::from_fn(|k| self.c[k] * s),
+            len: self.len,
         }
-        out
     }
     /// Add a constant vector.
+    #[inline]
     pub fn add_const(&self, v: Vector3<f64>) -> Self {
         let mut out = *self;
         if out.len > 0 {
@@ -288,6 +315,7 @@ impl<const N: usize> VJet<N> {
         out
     }
     /// Multiply by a scalar jet.
+    #[inline(always)]
     pub fn mul_scalar(&self, s: &Jet<N>) -> Self {
         let mut out = Self::unknown();
         out.len = self.len.min(s.len);
@@ -301,6 +329,7 @@ impl<const N: usize> VJet<N> {
         out
     }
     /// Dot product.
+    #[inline(always)]
     pub fn dot(&self, o: &Self) -> Jet<N> {
         let mut out = Jet::unknown();
         out.len = self.len.min(o.len);
@@ -310,6 +339,7 @@ impl<const N: usize> VJet<N> {
         out
     }
     /// Cross product `self × o = S(self) o`.
+    #[inline(always)]
     pub fn cross(&self, o: &Self) -> Self {
         let mut out = Self::unknown();
         out.len = self.len.min(o.len);
@@ -323,18 +353,22 @@ impl<const N: usize> VJet<N> {
         out
     }
     /// `‖f‖²`.
+    #[inline]
     pub fn norm_squared(&self) -> Jet<N> {
         self.dot(self)
     }
     /// `‖f‖`.
+    #[inline]
     pub fn norm(&self) -> Jet<N> {
         self.norm_squared().sqrt()
     }
     /// `Π(a) f = f - a (aᵀ f)` for a unit vector jet `a`.
+    #[inline]
     pub fn project_out_of(&self, a: &Self) -> Self {
         *self - a.mul_scalar(&a.dot(self))
     }
     /// The jet truncated to at most `len` exact coefficients.
+    #[inline]
     pub fn truncated(&self, len: usize) -> Self {
         let mut out = *self;
         out.len = self.len.min(len);
@@ -347,30 +381,29 @@ impl<const N: usize> VJet<N> {
 
 impl<const N: usize> Add for VJet<N> {
     type Output = Self;
+    #[inline]
     fn add(self, o: Self) -> Self {
-        let mut out = Self::unknown();
-        out.len = self.len.min(o.len);
-        for k in 0..out.len {
-            out.c[k] = self.c[k] + o.c[k];
+        VJet {
+            c: std::array::from_fn(|k| self.c[k] + o.c[k]),
+            len: self.len.min(o.len),
         }
-        out
     }
 }
 
 impl<const N: usize> Sub for VJet<N> {
     type Output = Self;
+    #[inline]
     fn sub(self, o: Self) -> Self {
-        let mut out = Self::unknown();
-        out.len = self.len.min(o.len);
-        for k in 0..out.len {
-            out.c[k] = self.c[k] - o.c[k];
+        VJet {
+            c: std::array::from_fn(|k| self.c[k] - o.c[k]),
+            len: self.len.min(o.len),
         }
-        out
     }
 }
 
 impl<const N: usize> Neg for VJet<N> {
     type Output = Self;
+    #[inline]
     fn neg(self) -> Self {
         self.scale(-1.0)
     }
@@ -378,6 +411,7 @@ impl<const N: usize> Neg for VJet<N> {
 
 impl<const N: usize> Mul<f64> for VJet<N> {
     type Output = Self;
+    #[inline]
     fn mul(self, s: f64) -> Self {
         self.scale(s)
     }

@@ -81,6 +81,14 @@ pub trait SpaceCurve: Send + Sync + std::fmt::Debug {
     fn tangent(&self, gamma: &Jet<DERIVS>) -> VJet<DERIVS>;
     /// A period of `‖∂c/∂γ‖` in `γ` [rad] (used to tabulate arc length once).
     fn speed_period(&self) -> f64;
+    /// `‖∂c/∂γ‖²` along a jet; override with a closed form where one is cheaper.
+    fn speed_squared(&self, gamma: &Jet<DERIVS>) -> Jet<DERIVS> {
+        self.tangent(gamma).norm_squared()
+    }
+    /// `‖∂c/∂γ‖` at a plain `γ` [m/rad].
+    fn speed(&self, gamma: f64) -> f64 {
+        self.speed_squared(&Jet::value_only(gamma)).value().sqrt()
+    }
 }
 
 /// The spherical Lissajous (Viviani) curve of eq (26):
@@ -104,6 +112,13 @@ impl SpaceCurve for Viviani {
     fn speed_period(&self) -> f64 {
         std::f64::consts::PI
     }
+    fn speed_squared(&self, g: &TJet) -> TJet {
+        let (s1, _) = g.sin_cos();
+        s1 * s1 + TJet::constant(1.0)
+    }
+    fn speed(&self, g: f64) -> f64 {
+        (1.0 + g.sin().powi(2)).sqrt()
+    }
 }
 
 /// The curve of Sec. VII-B4 (cable-length test): `c(γ) = [sin γ, 2 sin(γ/2), -2.15 + cos γ]`,
@@ -124,6 +139,13 @@ impl SpaceCurve for FigureEight {
     }
     fn speed_period(&self) -> f64 {
         2.0 * std::f64::consts::PI
+    }
+    fn speed_squared(&self, g: &TJet) -> TJet {
+        let (_, ch) = g.scale(0.5).sin_cos();
+        ch * ch + TJet::constant(1.0)
+    }
+    fn speed(&self, g: f64) -> f64 {
+        (1.0 + (0.5 * g).cos().powi(2)).sqrt()
     }
 }
 
@@ -155,6 +177,9 @@ pub struct ConstantSpeed<C: SpaceCurve> {
     pub offset: Vector3<f64>,
     /// Cumulative arc length at `i · period / ARC_TABLE_INTERVALS` [m].
     arc_table: Vec<f64>,
+    /// `γ` at arc lengths `i · L / ARC_TABLE_INTERVALS` over one period of length `L`
+    /// (Newton's first guess, by cubic Hermite interpolation).
+    inverse_table: Vec<f64>,
 }
 
 impl<C: SpaceCurve> ConstantSpeed<C> {
@@ -164,6 +189,7 @@ impl<C: SpaceCurve> ConstantSpeed<C> {
             speed,
             offset,
             arc_table: Vec::new(),
+            inverse_table: Vec::new(),
         };
         let h = s.curve.speed_period() / ARC_TABLE_INTERVALS as f64;
         let mut acc = 0.0;
@@ -172,12 +198,29 @@ impl<C: SpaceCurve> ConstantSpeed<C> {
             acc += s.arc_between(i as f64 * h, (i + 1) as f64 * h);
             s.arc_table.push(acc);
         }
+        let length = acc;
+        let mut gamma = 0.0;
+        for i in 0..=ARC_TABLE_INTERVALS {
+            gamma = s.solve_arc(i as f64 * length / ARC_TABLE_INTERVALS as f64, gamma);
+            s.inverse_table.push(gamma);
+        }
         s
     }
 
-    /// `‖∂c/∂γ‖` at a plain `γ`.
     fn speed_at(&self, gamma: f64) -> f64 {
-        self.curve.tangent(&TJet::value_only(gamma)).value().norm()
+        self.curve.speed(gamma)
+    }
+
+    /// Newton's method on `arc_length(γ) = target` from `gamma`.
+    fn solve_arc(&self, target: f64, mut gamma: f64) -> f64 {
+        for _ in 0..50 {
+            let step = (self.arc_length(gamma) - target) / self.speed_at(gamma);
+            gamma -= step;
+            if step.abs() <= 1e-15 * (1.0 + gamma.abs()) {
+                break;
+            }
+        }
+        gamma
     }
 
     fn arc_between(&self, a: f64, b: f64) -> f64 {
@@ -205,23 +248,36 @@ impl<C: SpaceCurve> ConstantSpeed<C> {
         if target == 0.0 {
             return 0.0;
         }
-        let mean_speed = self.arc_table[ARC_TABLE_INTERVALS] / self.curve.speed_period();
-        let mut gamma = target / mean_speed;
-        for _ in 0..50 {
-            let step = (self.arc_length(gamma) - target) / self.speed_at(gamma);
-            gamma -= step;
-            if step.abs() <= 1e-15 * (1.0 + gamma.abs()) {
-                break;
-            }
-        }
-        gamma
+        let (period, length) = (
+            self.curve.speed_period(),
+            self.arc_table[ARC_TABLE_INTERVALS],
+        );
+        let q = (target / length).floor();
+        let u = (target - q * length) / length * ARC_TABLE_INTERVALS as f64;
+        let i = (u.floor() as usize).min(ARC_TABLE_INTERVALS - 1);
+        let (g0, g1) = (self.inverse_table[i], self.inverse_table[i + 1]);
+        // Hermite interpolation with dγ/ds = 1/‖∂c/∂γ‖ at both knots.
+        let ds = length / ARC_TABLE_INTERVALS as f64;
+        let (d0, d1) = (ds / self.speed_at(g0), ds / self.speed_at(g1));
+        let x = u - i as f64;
+        let (x2, x3) = (x * x, x * x * x);
+        let guess = (2.0 * x3 - 3.0 * x2 + 1.0) * g0
+            + (x3 - 2.0 * x2 + x) * d0
+            + (-2.0 * x3 + 3.0 * x2) * g1
+            + (x3 - x2) * d1;
+        self.solve_arc(target, guess + q * period)
     }
 
     /// The jet of `γ(t)`: `γ̇ = v_d / ‖∂c/∂γ(γ)‖`, coefficient by coefficient.
     pub fn gamma_jet(&self, t: f64) -> TJet {
         let mut g = TJet::value_only(self.gamma_at(t));
         for k in 0..DERIVS - 1 {
-            let rate = self.curve.tangent(&g).norm().recip().scale(self.speed);
+            let rate = self
+                .curve
+                .speed_squared(&g)
+                .sqrt()
+                .recip()
+                .scale(self.speed);
             g.c[k + 1] = rate.c[k] / (k + 1) as f64;
             g.len = k + 2;
         }
@@ -318,6 +374,31 @@ mod tests {
     fn figure_eight_derivatives_match_finite_differences() {
         let traj = ConstantSpeed::new(FigureEight, 0.5, Vector3::new(0.1, 0.0, 0.0));
         assert_derivatives_match_finite_differences(&traj, &[0.0, 1.5, 7.7, 31.0]);
+    }
+
+    #[test]
+    fn closed_form_speeds_match_the_tangent() {
+        for g in [0.0, 0.3, 1.7, 4.0, -2.2] {
+            let j = TJet::value_only(g);
+            assert_relative_eq!(
+                Viviani.speed(g),
+                Viviani.tangent(&j).value().norm(),
+                epsilon = 1e-15
+            );
+            assert_relative_eq!(
+                FigureEight.speed(g),
+                FigureEight.tangent(&j).value().norm(),
+                epsilon = 1e-15
+            );
+        }
+        let j = TJet::variable(0.7);
+        for k in 0..DERIVS {
+            assert_relative_eq!(
+                Viviani.speed_squared(&j).c[k],
+                Viviani.tangent(&j).norm_squared().c[k],
+                epsilon = 1e-14
+            );
+        }
     }
 
     #[test]

@@ -1,11 +1,12 @@
 //! The UDE-based backstepping controller of Sec. IV, as corrected in design.md §8.
 //!
 //! Where each equation lives:
-//! - [`UdeController::law`]: (13) `F_xd`, (10) `T_x`, `n_d`, `ω_d`, `e_ω`, `W` (from (18)),
-//!   `τ_x = W + Δ̂_C`, (7) `F_x`, `r_d`; UDE estimates (14) `Δ̂_L = k_L (v_L + ϖ_L)` and
-//!   `Δ̂_C = k_C (S(n)ω + ϖ_C)`.
-//! - [`UdeController::model_rates`]: the disturbance-free x-system (8) along which the law's
-//!   derivatives are taken, and the UDE filter equations.
+//! - [`UdeController::load_law`]: (13) `F_xd`, (10) `T_x`, the load UDE (14)
+//!   `Δ̂_L = k_L (v_L + ϖ_L)`.
+//! - [`UdeController::cable_law`]: `n_d`, `ω_d`, `e_ω`, `W` (from (18)), the cable UDE
+//!   `Δ̂_C = k_C (S(n)ω + ϖ_C)`, `τ_x = W + Δ̂_C`, (7) `F_x`, `r_d`.
+//! - [`UdeController::load_rates`], [`UdeController::cable_rates`]: the disturbance-free
+//!   x-system (8) along which the law's derivatives are taken, and the UDE filter equations.
 //! - [`UdeController::command`]: (6) `T = -F_xᵀ r` and (21) `ω_Q`.
 //! - [`UdeFilters::advance`]: the two UDEs between updates (first-order hold on the measurement).
 //!
@@ -31,8 +32,8 @@ type V = VJet<ORDERS>;
 const LEN_LOAD: usize = 4;
 const LEN_N: usize = 3;
 const LEN_OMEGA: usize = 2;
-/// Each pass extends every state by at least one order; 8 is more than the 6 needed.
-const MAX_PASSES: usize = 8;
+/// Outer passes of the jet recursion: 3 are needed (see [`UdeController::evaluate`]); a guard.
+const MAX_PASSES: usize = 6;
 
 /// The state the law is a function of: the x-system (2) and the two UDE filter states.
 /// Inertial frame.
@@ -91,7 +92,19 @@ pub struct LawJets {
     pub passes: usize,
 }
 
-/// Jets of the reference: `p_d`, `ṗ_d`, `p̈_d` to 3rd order each.
+/// The load loop's signals as jets.
+#[derive(Clone, Copy, Debug)]
+struct LoadJets {
+    f_xd: V,
+    t_x: J,
+    delta_l: V,
+    /// `w = e_p + k_p e_v + k_2 e`.
+    w: V,
+    /// `v_L = e_v + ṗ_d`.
+    v_l: V,
+}
+
+/// Jets of the reference: `ṗ_d`, `p̈_d` to 3rd order each.
 #[derive(Clone, Copy, Debug)]
 struct RefJets {
     v: V,
@@ -213,27 +226,40 @@ impl UdeController {
         self.filters = f;
     }
 
-    /// The law on jets of the model state (equations listed in the module doc).
-    fn law(&self, x: &StateJets, rf: &RefJets, passes: usize) -> LawJets {
+    /// Load loop (Sec. IV-A) on jets: (13) `F_xd`, (10) `T_x`, and (14) `Δ̂_L = k_L (v_L + ϖ_L)`.
+    fn load_law(&self, x: &StateJets, rf: &RefJets) -> LoadJets {
         let p = &self.params;
         let (k, m) = (&p.gains, &p.model);
-        let paper = p.options.derivatives == DerivativeModel::PaperNominal;
-        // Load loop: e = k_p e_p + e_v, w = e_p + k_p e_v + k_2 e.
+        // e = k_p e_p + e_v, w = e_p + k_p e_v + k_2 e.
         let e = x.e_p * k.k_p + x.e_v;
         let w = x.e_p + x.e_v * k.k_p + e * k.k_2;
-        // (14) realised in time: Δ̂_L = k_L (v_L + ϖ_L).
         let v_l = x.e_v + rf.v;
         let mut delta_l = (v_l + x.varpi_l) * k.k_l;
-        if paper {
+        if p.options.derivatives == DerivativeModel::PaperNominal {
             delta_l = V::constant(delta_l.value());
         }
-        // (13) F_xd = -m_L [w + g e3 - p̈_d + Δ̂_L];  (10) T_x = nᵀF_xd;  n_d = F_xd/‖F_xd‖.
+        // (13) F_xd = -m_L [w + g e3 - p̈_d + Δ̂_L];  (10) T_x = nᵀF_xd.
         let f_xd = (w - rf.a + delta_l).add_const(e3() * m.g) * (-m.m_l);
         let t_x = x.n.dot(&f_xd);
+        LoadJets {
+            f_xd,
+            t_x,
+            delta_l,
+            w,
+            v_l,
+        }
+    }
+
+    /// Cable and thrust-direction loops (Sec. IV-B, IV-C) on jets, given the load loop's output.
+    fn cable_law(&self, x: &StateJets, load: &LoadJets, passes: usize) -> LawJets {
+        let p = &self.params;
+        let (k, m) = (&p.gains, &p.model);
+        let LoadJets {
+            f_xd, t_x, delta_l, ..
+        } = *load;
+        // n_d = F_xd/‖F_xd‖, ω_nd = S(n_d)Ḟ_xd/‖F_xd‖, ω_d = ω_nd + k_n S(n) n_d, e_ω = S(n)(ω - ω_d).
         let inv_norm = f_xd.norm().recip();
         let n_d = f_xd.mul_scalar(&inv_norm);
-        // Cable loop (Sec. IV-B): ω_nd = S(n_d)Ḟ_xd/‖F_xd‖, ω_d = ω_nd + k_n S(n) n_d,
-        // e_ω = S(n)(ω - ω_d).
         let omega_nd = n_d.cross(&f_xd.d()).mul_scalar(&inv_norm);
         let omega_d = omega_nd + x.n.cross(&n_d) * k.k_n;
         let dw = x.omega - omega_d;
@@ -246,7 +272,7 @@ impl UdeController {
         let big_w = x.n.d().cross(&dw) - x.n.cross(&omega_d.d()) + n_d * c_ff + e_omega * k.k_omega;
         // Cable UDE: Δ̂_C = k_C (S(n)ω + ϖ_C);  τ_x = W + Δ̂_C.
         let mut delta_c = (x.n.cross(&x.omega) + x.varpi_c) * k.k_c;
-        if paper {
+        if p.options.derivatives == DerivativeModel::PaperNominal {
             delta_c = V::constant(delta_c.value());
         }
         let tau_x = big_w + delta_c;
@@ -271,62 +297,54 @@ impl UdeController {
         }
     }
 
-    /// Time derivatives of the state jets along the model the law is differentiated on.
-    ///
-    /// Closed-loop model (design.md §8): `ė_p = e_v`, `ė_v = T_x n/m_L + g e3 - p̈_d` ((8) with
-    /// `Δ_Lx = 0`), `ṅ = S(ω) n`, `ω̇ = S(n) τ_x + a_C` with `a_C = -S(n) Π(r) F_x/(m_Q ℓ)` held
-    /// at its measured value, and the UDE filters by their own equations:
-    /// `ϖ̇_L = -k_L ϖ_L - k_L v_L - F_xd/m_L - g e3`,
-    /// `ϖ̇_C = -k_C ϖ_C - k_C S(n)ω - S(ṅ)ω + Π(n) τ_x`.
-    ///
-    /// Paper's nominal model: `ė_v = -w`, `ω̇ = S(n)(τ_x - Δ̂_C)`, `Δ̂` frozen.
-    fn model_rates(
-        &self,
-        x: &StateJets,
-        law: &LawJets,
-        rf: &RefJets,
-        r: &Vector3<f64>,
-    ) -> StateJets {
+    /// Load-state rates along the model: `ė_p = e_v`, `ė_v = T_x n/m_L + g e3 - p̈_d` ((8) with
+    /// `Δ_Lx = 0`), `ϖ̇_L = -k_L ϖ_L - k_L v_L - F_xd/m_L - g e3`.
+    /// Paper's nominal model instead: `ė_v = -w`.
+    fn load_rates(&self, x: &StateJets, load: &LoadJets, rf: &RefJets) -> (V, V, V) {
         let p = &self.params;
         let (k, m) = (&p.gains, &p.model);
-        let n_dot = x.omega.cross(&x.n);
-        let e_v_dot;
-        let omega_dot;
-        match p.options.derivatives {
+        let e_v_dot = match p.options.derivatives {
             DerivativeModel::ClosedLoop => {
-                e_v_dot = (x.n.mul_scalar(&law.t_x) * (1.0 / m.m_l) - rf.a).add_const(e3() * m.g);
+                (x.n.mul_scalar(&load.t_x) * (1.0 / m.m_l) - rf.a).add_const(e3() * m.g)
+            }
+            DerivativeModel::PaperNominal => -load.w,
+        };
+        let varpi_l_dot = (x.varpi_l * (-k.k_l) - load.v_l * k.k_l - load.f_xd * (1.0 / m.m_l))
+            .add_const(-e3() * m.g);
+        (x.e_v, e_v_dot, varpi_l_dot)
+    }
+
+    /// Cable-state rates along the model: `ω̇ = S(n) τ_x + a_C` with
+    /// `a_C = -S(n) Π(r) F_x/(m_Q ℓ)` held at its measured value,
+    /// `ϖ̇_C = -k_C ϖ_C - k_C S(n)ω - S(ṅ)ω + Π(n) τ_x`.
+    /// Paper's nominal model instead: `ω̇ = S(n)(τ_x - Δ̂_C)`.
+    fn cable_rates(&self, x: &StateJets, law: &LawJets, r: &Vector3<f64>) -> (V, V) {
+        let p = &self.params;
+        let (k, m) = (&p.gains, &p.model);
+        let omega_dot = match p.options.derivatives {
+            DerivativeModel::ClosedLoop => {
                 let a_c = if law.f_x.len > 0 {
                     let f_x = law.f_x.value();
                     V::constant(-x.n.value().cross(&project_out(r, &f_x)) / (m.m_q * m.ell))
                 } else {
                     V::unknown()
                 };
-                omega_dot = x.n.cross(&law.tau_x) + a_c;
+                x.n.cross(&law.tau_x) + a_c
             }
-            DerivativeModel::PaperNominal => {
-                let e = x.e_p * k.k_p + x.e_v;
-                e_v_dot = -(x.e_p + x.e_v * k.k_p + e * k.k_2);
-                omega_dot = x.n.cross(&(law.tau_x - law.delta_c));
-            }
-        }
-        let v_l = x.e_v + rf.v;
-        let varpi_l_dot =
-            (x.varpi_l * (-k.k_l) - v_l * k.k_l - law.f_xd * (1.0 / m.m_l)).add_const(-e3() * m.g);
+            DerivativeModel::PaperNominal => x.n.cross(&(law.tau_x - law.delta_c)),
+        };
         let varpi_c_dot =
             x.varpi_c * (-k.k_c) - x.n.cross(&x.omega) * k.k_c - x.n.d().cross(&x.omega)
                 + law.tau_x.project_out_of(&x.n);
-        StateJets {
-            e_p: x.e_v,
-            e_v: e_v_dot,
-            n: n_dot,
-            omega: omega_dot,
-            varpi_l: varpi_l_dot,
-            varpi_c: varpi_c_dot,
-        }
+        (omega_dot, varpi_c_dot)
     }
 
     /// Evaluate the law and all its derivatives at a model state. `r = R e3` is the measured
     /// thrust axis (it enters only the held attitude-error term `a_C`).
+    ///
+    /// Each outer pass first extends the load states (`e_p, e_v, ϖ_L`) as far as the current
+    /// `n` allows, then evaluates the cable loop and extends `ω, ϖ_C` and then `n` by one order.
+    /// Three outer passes reach `ṙ_d`.
     pub fn evaluate(
         &self,
         x0: &ModelState,
@@ -342,23 +360,31 @@ impl UdeController {
             varpi_l: V::value_only(x0.varpi_l),
             varpi_c: V::value_only(x0.varpi_c),
         };
-        let mut law = self.law(&x, &rf, 1);
-        for pass in 2..=MAX_PASSES {
-            if law.r_d.len >= 2 && law.f_xd.len >= LEN_LOAD {
-                break;
-            }
-            let rate = self.model_rates(&x, &law, &rf, r);
-            x = StateJets {
-                e_p: V::integrate(x0.e_p, &rate.e_p, LEN_LOAD),
-                e_v: V::integrate(x0.e_v, &rate.e_v, LEN_LOAD),
-                n: V::integrate(x0.n, &rate.n, LEN_N),
-                omega: V::integrate(x0.omega, &rate.omega, LEN_OMEGA),
-                varpi_l: V::integrate(x0.varpi_l, &rate.varpi_l, LEN_LOAD),
-                varpi_c: V::integrate(x0.varpi_c, &rate.varpi_c, LEN_OMEGA),
+        let mut passes = 0;
+        loop {
+            passes += 1;
+            let load = loop {
+                let load = self.load_law(&x, &rf);
+                let (e_p_dot, e_v_dot, varpi_l_dot) = self.load_rates(&x, &load, &rf);
+                let e_p = V::integrate(x0.e_p, &e_p_dot, LEN_LOAD);
+                let e_v = V::integrate(x0.e_v, &e_v_dot, LEN_LOAD);
+                let varpi_l = V::integrate(x0.varpi_l, &varpi_l_dot, LEN_LOAD);
+                if (e_p.len, e_v.len, varpi_l.len) == (x.e_p.len, x.e_v.len, x.varpi_l.len) {
+                    break load;
+                }
+                (x.e_p, x.e_v, x.varpi_l) = (e_p, e_v, varpi_l);
             };
-            law = self.law(&x, &rf, pass);
+            let law = self.cable_law(&x, &load, passes);
+            if (law.r_d.len >= 2 && law.f_xd.len >= LEN_LOAD) || passes >= MAX_PASSES {
+                return law;
+            }
+            let (omega_dot, varpi_c_dot) = self.cable_rates(&x, &law, r);
+            x.omega = V::integrate(x0.omega, &omega_dot, LEN_OMEGA);
+            x.varpi_c = V::integrate(x0.varpi_c, &varpi_c_dot, LEN_OMEGA);
+            while x.n.len < (x.omega.len + 1).min(LEN_N) {
+                x.n = V::integrate(x0.n, &x.omega.cross(&x.n), LEN_N);
+            }
         }
-        law
     }
 
     /// (6) and (21): thrust and body rates from the law's `F_x` and `r_d`.

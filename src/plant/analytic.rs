@@ -17,6 +17,12 @@
 
 use super::{ExternalForces, Plant};
 use controller::math::{e3, exp_so3, orthonormalize};
+
+/// One Newton-Schulz step towards SO(3), `R (3I - RᵀR)/2`: removes the round-off of a product of
+/// rotations (quadratic convergence; `R` is already orthonormal to ~1e-16 here).
+fn renormalize(r: &Matrix3<f64>) -> Matrix3<f64> {
+    r * (Matrix3::identity() * 3.0 - r.transpose() * r) * 0.5
+}
 use controller::{Command, Measurement, ModelParams};
 use nalgebra::{Matrix3, Vector3};
 
@@ -145,8 +151,9 @@ impl Plant for PaperPlant {
     fn step(&mut self, command: &Command, forces: &ExternalForces, dt: f64) {
         let s = self.state;
         let thrust = command.thrust;
-        let r_at = |tau: f64| s.attitude * exp_so3(&(command.body_rates * tau)) * e3();
-        let (r0, rh, r1) = (r_at(0.0), r_at(0.5 * dt), r_at(dt));
+        let half = exp_so3(&(command.body_rates * (0.5 * dt)));
+        let (r_half, r_full) = (s.attitude * half, s.attitude * half * half);
+        let (r0, rh, r1) = (s.attitude * e3(), r_half * e3(), r_full * e3());
         let f = forces;
         let k1 = self.rates(&s.v_l, &s.n, &s.omega, thrust, &r0, f);
         let k2 = self.rates(
@@ -185,7 +192,7 @@ impl Plant for PaperPlant {
             v_l,
             n,
             omega,
-            attitude: orthonormalize(&(s.attitude * exp_so3(&(command.body_rates * dt)))),
+            attitude: renormalize(&r_full),
             t: s.t + dt,
         };
     }
