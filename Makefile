@@ -1,0 +1,32 @@
+# qsls: two commands do all the set-up on a fresh machine.
+#   make demo   builds everything and runs the paper's scenarios, printing their summaries
+#   make test   builds everything and runs the whole test suite
+CARGO ?= cargo
+QSLS := target/release/qsls
+OUT ?= out
+
+.PHONY: all build test demo bench clean
+
+all: build
+
+build:
+	$(CARGO) build --release --workspace
+
+test:
+	$(CARGO) test --workspace --release
+
+# The paper's simulation scenarios (Sec. VI), with and without the UDEs.
+demo: build
+	@mkdir -p $(OUT)
+	@for s in sim-lissajous sim-lissajous-nodist sim-line sim-line-nodist hover; do \
+	  $(QSLS) run $$s --out $(OUT)/$$s || exit 1; done
+	@$(QSLS) run sim-lissajous --set trajectory.v_d=1.0 --out $(OUT)/sim-lissajous-v1.0
+	@$(QSLS) run sim-lissajous --set controller.gains.k_l=0 --set controller.gains.k_c=0 --out $(OUT)/sim-lissajous-no-ude
+	@$(QSLS) run sim-line --set controller.gains.k_l=0 --set controller.gains.k_c=0 --out $(OUT)/sim-line-no-ude
+
+bench:
+	$(CARGO) bench --bench core
+
+clean:
+	$(CARGO) clean
+	rm -rf $(OUT)
