@@ -1,0 +1,312 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="QslsUdeController" guid="{bcbfe060-7f87-3b83-2b2c-652987c1aab4}" description="UDE-based robust controller for a quadrotor with a cable-slung load: measured load and quadrotor states in, thrust and body-rate command out" generationTool="qsls-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="QslsUdeController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="m"><BaseUnit m="1"/></Unit>
+    <Unit name="m/s"><BaseUnit m="1" s="-1"/></Unit>
+    <Unit name="m/s2"><BaseUnit m="1" s="-2"/></Unit>
+    <Unit name="m/s3"><BaseUnit m="1" s="-3"/></Unit>
+    <Unit name="m/s4"><BaseUnit m="1" s="-4"/></Unit>
+    <Unit name="m/s5"><BaseUnit m="1" s="-5"/></Unit>
+    <Unit name="kg"><BaseUnit kg="1"/></Unit>
+    <Unit name="s"><BaseUnit s="1"/></Unit>
+    <Unit name="1/s"><BaseUnit s="-1"/></Unit>
+    <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
+    <Unit name="rad"><BaseUnit rad="1"/></Unit>
+    <Unit name="rad/s"><BaseUnit s="-1" rad="1"/></Unit>
+    <Unit name="rad/s2"><BaseUnit s="-2" rad="1"/></Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Life-cycle events: initialisation, reset, termination"/>
+    <Category name="logStatusWarning" description="Calls that return fmi2Warning"/>
+    <Category name="logStatusDiscard" description="Calls that return fmi2Discard"/>
+    <Category name="logStatusError" description="Calls that return fmi2Error (always logged)"/>
+    <Category name="logCalls" description="Every FMI call with its arguments"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="60" stepSize="0.001"/>
+  <ModelVariables>
+    <!-- index 1 --><ScalarVariable name="load.position[1]" valueReference="0" causality="input" variability="continuous" description="Load position p_L, inertial frame, e3 down, component 1">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 2 --><ScalarVariable name="load.position[2]" valueReference="1" causality="input" variability="continuous" description="Load position p_L, inertial frame, e3 down, component 2">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 3 --><ScalarVariable name="load.position[3]" valueReference="2" causality="input" variability="continuous" description="Load position p_L, inertial frame, e3 down, component 3">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 4 --><ScalarVariable name="load.velocity[1]" valueReference="3" causality="input" variability="continuous" description="Load velocity v_L, inertial frame, e3 down, component 1">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 5 --><ScalarVariable name="load.velocity[2]" valueReference="4" causality="input" variability="continuous" description="Load velocity v_L, inertial frame, e3 down, component 2">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 6 --><ScalarVariable name="load.velocity[3]" valueReference="5" causality="input" variability="continuous" description="Load velocity v_L, inertial frame, e3 down, component 3">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 7 --><ScalarVariable name="quad.position[1]" valueReference="6" causality="input" variability="continuous" description="Quadrotor position p_Q (centre of mass), inertial frame, e3 down, component 1">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 8 --><ScalarVariable name="quad.position[2]" valueReference="7" causality="input" variability="continuous" description="Quadrotor position p_Q (centre of mass), inertial frame, e3 down, component 2">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 9 --><ScalarVariable name="quad.position[3]" valueReference="8" causality="input" variability="continuous" description="Quadrotor position p_Q (centre of mass), inertial frame, e3 down, component 3">
+      <Real unit="m" start="-0.6"/>
+    </ScalarVariable>
+    <!-- index 10 --><ScalarVariable name="quad.velocity[1]" valueReference="9" causality="input" variability="continuous" description="Quadrotor velocity v_Q, inertial frame, e3 down, component 1">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 11 --><ScalarVariable name="quad.velocity[2]" valueReference="10" causality="input" variability="continuous" description="Quadrotor velocity v_Q, inertial frame, e3 down, component 2">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 12 --><ScalarVariable name="quad.velocity[3]" valueReference="11" causality="input" variability="continuous" description="Quadrotor velocity v_Q, inertial frame, e3 down, component 3">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 13 --><ScalarVariable name="quad.attitude[1]" valueReference="12" causality="input" variability="continuous" description="Quadrotor attitude quaternion [w, x, y, z], body to inertial, component 1">
+      <Real start="1.0"/>
+    </ScalarVariable>
+    <!-- index 14 --><ScalarVariable name="quad.attitude[2]" valueReference="13" causality="input" variability="continuous" description="Quadrotor attitude quaternion [w, x, y, z], body to inertial, component 2">
+      <Real start="0.0"/>
+    </ScalarVariable>
+    <!-- index 15 --><ScalarVariable name="quad.attitude[3]" valueReference="14" causality="input" variability="continuous" description="Quadrotor attitude quaternion [w, x, y, z], body to inertial, component 3">
+      <Real start="0.0"/>
+    </ScalarVariable>
+    <!-- index 16 --><ScalarVariable name="quad.attitude[4]" valueReference="15" causality="input" variability="continuous" description="Quadrotor attitude quaternion [w, x, y, z], body to inertial, component 4">
+      <Real start="0.0"/>
+    </ScalarVariable>
+    <!-- index 17 --><ScalarVariable name="reference.position[1]" valueReference="16" causality="input" variability="continuous" description="External load reference: time derivative 0 of p_d (used when reference.source = 1), inertial frame, e3 down, component 1">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 18 --><ScalarVariable name="reference.position[2]" valueReference="17" causality="input" variability="continuous" description="External load reference: time derivative 0 of p_d (used when reference.source = 1), inertial frame, e3 down, component 2">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 19 --><ScalarVariable name="reference.position[3]" valueReference="18" causality="input" variability="continuous" description="External load reference: time derivative 0 of p_d (used when reference.source = 1), inertial frame, e3 down, component 3">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 20 --><ScalarVariable name="reference.velocity[1]" valueReference="19" causality="input" variability="continuous" description="External load reference: time derivative 1 of p_d (used when reference.source = 1), inertial frame, e3 down, component 1">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 21 --><ScalarVariable name="reference.velocity[2]" valueReference="20" causality="input" variability="continuous" description="External load reference: time derivative 1 of p_d (used when reference.source = 1), inertial frame, e3 down, component 2">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 22 --><ScalarVariable name="reference.velocity[3]" valueReference="21" causality="input" variability="continuous" description="External load reference: time derivative 1 of p_d (used when reference.source = 1), inertial frame, e3 down, component 3">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 23 --><ScalarVariable name="reference.acceleration[1]" valueReference="22" causality="input" variability="continuous" description="External load reference: time derivative 2 of p_d (used when reference.source = 1), inertial frame, e3 down, component 1">
+      <Real unit="m/s2" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 24 --><ScalarVariable name="reference.acceleration[2]" valueReference="23" causality="input" variability="continuous" description="External load reference: time derivative 2 of p_d (used when reference.source = 1), inertial frame, e3 down, component 2">
+      <Real unit="m/s2" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 25 --><ScalarVariable name="reference.acceleration[3]" valueReference="24" causality="input" variability="continuous" description="External load reference: time derivative 2 of p_d (used when reference.source = 1), inertial frame, e3 down, component 3">
+      <Real unit="m/s2" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 26 --><ScalarVariable name="reference.jerk[1]" valueReference="25" causality="input" variability="continuous" description="External load reference: time derivative 3 of p_d (used when reference.source = 1), inertial frame, e3 down, component 1">
+      <Real unit="m/s3" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 27 --><ScalarVariable name="reference.jerk[2]" valueReference="26" causality="input" variability="continuous" description="External load reference: time derivative 3 of p_d (used when reference.source = 1), inertial frame, e3 down, component 2">
+      <Real unit="m/s3" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 28 --><ScalarVariable name="reference.jerk[3]" valueReference="27" causality="input" variability="continuous" description="External load reference: time derivative 3 of p_d (used when reference.source = 1), inertial frame, e3 down, component 3">
+      <Real unit="m/s3" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 29 --><ScalarVariable name="reference.snap[1]" valueReference="28" causality="input" variability="continuous" description="External load reference: time derivative 4 of p_d (used when reference.source = 1), inertial frame, e3 down, component 1">
+      <Real unit="m/s4" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 30 --><ScalarVariable name="reference.snap[2]" valueReference="29" causality="input" variability="continuous" description="External load reference: time derivative 4 of p_d (used when reference.source = 1), inertial frame, e3 down, component 2">
+      <Real unit="m/s4" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 31 --><ScalarVariable name="reference.snap[3]" valueReference="30" causality="input" variability="continuous" description="External load reference: time derivative 4 of p_d (used when reference.source = 1), inertial frame, e3 down, component 3">
+      <Real unit="m/s4" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 32 --><ScalarVariable name="reference.crackle[1]" valueReference="31" causality="input" variability="continuous" description="External load reference: time derivative 5 of p_d (used when reference.source = 1), inertial frame, e3 down, component 1">
+      <Real unit="m/s5" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 33 --><ScalarVariable name="reference.crackle[2]" valueReference="32" causality="input" variability="continuous" description="External load reference: time derivative 5 of p_d (used when reference.source = 1), inertial frame, e3 down, component 2">
+      <Real unit="m/s5" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 34 --><ScalarVariable name="reference.crackle[3]" valueReference="33" causality="input" variability="continuous" description="External load reference: time derivative 5 of p_d (used when reference.source = 1), inertial frame, e3 down, component 3">
+      <Real unit="m/s5" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 35 --><ScalarVariable name="command.thrust" valueReference="34" causality="output" variability="discrete" initial="calculated" description="Collective thrust T along -R e3, eq (6)">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 36 --><ScalarVariable name="command.body_rates[1]" valueReference="35" causality="output" variability="discrete" initial="calculated" description="Body angular velocity command omega_Q, body frame, eq (21), component 1">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 37 --><ScalarVariable name="command.body_rates[2]" valueReference="36" causality="output" variability="discrete" initial="calculated" description="Body angular velocity command omega_Q, body frame, eq (21), component 2">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 38 --><ScalarVariable name="command.body_rates[3]" valueReference="37" causality="output" variability="discrete" initial="calculated" description="Body angular velocity command omega_Q, body frame, eq (21), component 3">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 39 --><ScalarVariable name="diagnostics.e_p[1]" valueReference="38" causality="output" variability="discrete" initial="calculated" description="Load position error e_p = p_L - p_d, inertial frame, e3 down, component 1">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 40 --><ScalarVariable name="diagnostics.e_p[2]" valueReference="39" causality="output" variability="discrete" initial="calculated" description="Load position error e_p = p_L - p_d, inertial frame, e3 down, component 2">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 41 --><ScalarVariable name="diagnostics.e_p[3]" valueReference="40" causality="output" variability="discrete" initial="calculated" description="Load position error e_p = p_L - p_d, inertial frame, e3 down, component 3">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 42 --><ScalarVariable name="diagnostics.e_p_norm" valueReference="41" causality="output" variability="discrete" initial="calculated" description="Load position error norm |e_p|">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 43 --><ScalarVariable name="diagnostics.delta_l_hat[1]" valueReference="42" causality="output" variability="discrete" initial="calculated" description="Load UDE estimate of Delta_L, eq (14), component 1">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <!-- index 44 --><ScalarVariable name="diagnostics.delta_l_hat[2]" valueReference="43" causality="output" variability="discrete" initial="calculated" description="Load UDE estimate of Delta_L, eq (14), component 2">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <!-- index 45 --><ScalarVariable name="diagnostics.delta_l_hat[3]" valueReference="44" causality="output" variability="discrete" initial="calculated" description="Load UDE estimate of Delta_L, eq (14), component 3">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <!-- index 46 --><ScalarVariable name="diagnostics.delta_c_hat[1]" valueReference="45" causality="output" variability="discrete" initial="calculated" description="Cable UDE estimate of Delta_C, component 1">
+      <Real unit="rad/s2"/>
+    </ScalarVariable>
+    <!-- index 47 --><ScalarVariable name="diagnostics.delta_c_hat[2]" valueReference="46" causality="output" variability="discrete" initial="calculated" description="Cable UDE estimate of Delta_C, component 2">
+      <Real unit="rad/s2"/>
+    </ScalarVariable>
+    <!-- index 48 --><ScalarVariable name="diagnostics.delta_c_hat[3]" valueReference="47" causality="output" variability="discrete" initial="calculated" description="Cable UDE estimate of Delta_C, component 3">
+      <Real unit="rad/s2"/>
+    </ScalarVariable>
+    <!-- index 49 --><ScalarVariable name="diagnostics.n_d[1]" valueReference="48" causality="output" variability="discrete" initial="calculated" description="Desired cable direction n_d = F_xd/|F_xd|, component 1">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 50 --><ScalarVariable name="diagnostics.n_d[2]" valueReference="49" causality="output" variability="discrete" initial="calculated" description="Desired cable direction n_d = F_xd/|F_xd|, component 2">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 51 --><ScalarVariable name="diagnostics.n_d[3]" valueReference="50" causality="output" variability="discrete" initial="calculated" description="Desired cable direction n_d = F_xd/|F_xd|, component 3">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 52 --><ScalarVariable name="diagnostics.t_x" valueReference="51" causality="output" variability="discrete" initial="calculated" description="Desired cable tension T_x = n'F_xd, eq (10)">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 53 --><ScalarVariable name="diagnostics.max_feasibility_p" valueReference="52" causality="output" variability="discrete" initial="calculated" description="Largest P(t) of Definition 1 over the reference so far (believed parameters; must stay &lt; 1)">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 54 --><ScalarVariable name="diagnostics.samples" valueReference="53" causality="output" variability="discrete" initial="calculated" description="Control updates performed">
+      <Integer/>
+    </ScalarVariable>
+    <!-- index 55 --><ScalarVariable name="model.m_q" valueReference="54" causality="parameter" variability="fixed" initial="exact" description="Quadrotor mass the controller believes">
+      <Real unit="kg" start="0.21" min="0.0"/>
+    </ScalarVariable>
+    <!-- index 56 --><ScalarVariable name="model.m_l" valueReference="55" causality="parameter" variability="fixed" initial="exact" description="Load mass the controller believes">
+      <Real unit="kg" start="0.05" min="0.0"/>
+    </ScalarVariable>
+    <!-- index 57 --><ScalarVariable name="model.ell" valueReference="56" causality="parameter" variability="fixed" initial="exact" description="Cable length the controller believes">
+      <Real unit="m" start="0.6" min="0.0"/>
+    </ScalarVariable>
+    <!-- index 58 --><ScalarVariable name="model.g" valueReference="57" causality="parameter" variability="fixed" initial="exact" description="Gravitational acceleration (along +e3, down)">
+      <Real unit="m/s2" start="9.81" min="0.0"/>
+    </ScalarVariable>
+    <!-- index 59 --><ScalarVariable name="gains.k_p" valueReference="58" causality="parameter" variability="tunable" initial="exact" description="Position gain k_p in e = k_p e_p + e_v">
+      <Real unit="1/s" start="1.0" min="0.0"/>
+    </ScalarVariable>
+    <!-- index 60 --><ScalarVariable name="gains.k_2" valueReference="59" causality="parameter" variability="tunable" initial="exact" description="Coupling error gain k_2, eq (13)">
+      <Real unit="1/s" start="1.0" min="0.0"/>
+    </ScalarVariable>
+    <!-- index 61 --><ScalarVariable name="gains.k_n" valueReference="60" causality="parameter" variability="tunable" initial="exact" description="Cable direction gain k_n">
+      <Real unit="1/s" start="2.0" min="0.0"/>
+    </ScalarVariable>
+    <!-- index 62 --><ScalarVariable name="gains.k_omega" valueReference="61" causality="parameter" variability="tunable" initial="exact" description="Cable rate gain k_omega">
+      <Real unit="1/s" start="2.0" min="0.0"/>
+    </ScalarVariable>
+    <!-- index 63 --><ScalarVariable name="gains.k_psi" valueReference="62" causality="parameter" variability="tunable" initial="exact" description="Yaw gain k_psi, eq (21)">
+      <Real unit="1/s" start="2.0" min="0.0"/>
+    </ScalarVariable>
+    <!-- index 64 --><ScalarVariable name="gains.k_omega_q" valueReference="63" causality="parameter" variability="tunable" initial="exact" description="Thrust direction gain k_omegaQ, eq (21)">
+      <Real unit="1/s" start="4.0" min="0.0"/>
+    </ScalarVariable>
+    <!-- index 65 --><ScalarVariable name="gains.k_l" valueReference="64" causality="parameter" variability="tunable" initial="exact" description="Load UDE bandwidth k_L (0 turns it off)">
+      <Real unit="1/s" start="10.0" min="0.0"/>
+    </ScalarVariable>
+    <!-- index 66 --><ScalarVariable name="gains.k_c" valueReference="65" causality="parameter" variability="tunable" initial="exact" description="Cable UDE bandwidth k_C (0 turns it off)">
+      <Real unit="1/s" start="10.0" min="0.0"/>
+    </ScalarVariable>
+    <!-- index 67 --><ScalarVariable name="reference.yaw" valueReference="66" causality="parameter" variability="tunable" initial="exact" description="Desired yaw psi_d">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 68 --><ScalarVariable name="control.period" valueReference="67" causality="parameter" variability="fixed" initial="exact" description="Control period: the law is sampled on the grid startTime + k*period inside each doStep">
+      <Real unit="s" start="0.001" min="0.0"/>
+    </ScalarVariable>
+    <!-- index 69 --><ScalarVariable name="reference.source" valueReference="68" causality="parameter" variability="fixed" initial="exact" description="0: the built-in trajectory (trajectory.*); 1: the reference.* inputs">
+      <Integer start="0" min="0" max="1"/>
+    </ScalarVariable>
+    <!-- index 70 --><ScalarVariable name="trajectory.kind" valueReference="69" causality="parameter" variability="fixed" initial="exact" description="Built-in trajectory: 0 hover at offset; 1 line offset + velocity*t; 2 spherical Lissajous (26) + offset; 3 the Sec. VII-B4 curve + offset">
+      <Integer start="2" min="0" max="3"/>
+    </ScalarVariable>
+    <!-- index 71 --><ScalarVariable name="trajectory.speed" valueReference="70" causality="parameter" variability="fixed" initial="exact" description="Speed v_d along the Lissajous or Sec. VII-B4 curve">
+      <Real unit="m/s" start="0.5" min="0.0"/>
+    </ScalarVariable>
+    <!-- index 72 --><ScalarVariable name="trajectory.offset[1]" valueReference="71" causality="parameter" variability="fixed" initial="exact" description="Trajectory offset (hover point, line start), inertial frame, e3 down, component 1">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 73 --><ScalarVariable name="trajectory.offset[2]" valueReference="72" causality="parameter" variability="fixed" initial="exact" description="Trajectory offset (hover point, line start), inertial frame, e3 down, component 2">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 74 --><ScalarVariable name="trajectory.offset[3]" valueReference="73" causality="parameter" variability="fixed" initial="exact" description="Trajectory offset (hover point, line start), inertial frame, e3 down, component 3">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 75 --><ScalarVariable name="trajectory.velocity[1]" valueReference="74" causality="parameter" variability="fixed" initial="exact" description="Line velocity, inertial frame, e3 down, component 1">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 76 --><ScalarVariable name="trajectory.velocity[2]" valueReference="75" causality="parameter" variability="fixed" initial="exact" description="Line velocity, inertial frame, e3 down, component 2">
+      <Real unit="m/s" start="1.0"/>
+    </ScalarVariable>
+    <!-- index 77 --><ScalarVariable name="trajectory.velocity[3]" valueReference="76" causality="parameter" variability="fixed" initial="exact" description="Line velocity, inertial frame, e3 down, component 3">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 78 --><ScalarVariable name="options.derivatives" valueReference="77" causality="parameter" variability="fixed" initial="exact" description="0: exact derivatives along the closed-loop model (design.md 8); 1: the paper's nominal definition (unstable, for comparison)">
+      <Integer start="0" min="0" max="1"/>
+    </ScalarVariable>
+    <!-- index 79 --><ScalarVariable name="options.cable_feedforward" valueReference="78" causality="parameter" variability="fixed" initial="exact" description="Coefficient of n_d in W: 0: 1 as (17) implies; 1: k_n as (20) prints">
+      <Integer start="0" min="0" max="1"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="35" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="36" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="37" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="38" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="39" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="40" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="41" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="42" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="43" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="44" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="45" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="46" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="47" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="48" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="49" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="50" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="51" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="52" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="53" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="54" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="35" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="36" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="37" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="38" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="39" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="40" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="41" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="42" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="43" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="44" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="45" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="46" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="47" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="48" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="49" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="50" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="51" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="52" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="53" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="54" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
