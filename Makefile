@@ -5,7 +5,9 @@ CARGO ?= cargo
 QSLS := target/release/qsls
 OUT ?= out
 
-.PHONY: all build test demo bench clean
+FMU := target/fmu/QslsUdeController.fmu
+
+.PHONY: all build test demo bench clean fmu
 
 all: build
 
@@ -23,6 +25,10 @@ demo: build
 	@$(QSLS) run sim-lissajous --set trajectory.v_d=1.0 --out $(OUT)/sim-lissajous-v1.0
 	@$(QSLS) run sim-lissajous --set controller.gains.k_l=0 --set controller.gains.k_c=0 --out $(OUT)/sim-lissajous-no-ude
 	@$(QSLS) run sim-line --set controller.gains.k_l=0 --set controller.gains.k_c=0 --out $(OUT)/sim-line-no-ude
+
+# The controller as an FMI 2.0 Co-Simulation FMU; also refreshes the committed modelDescription.xml.
+fmu: build
+	target/release/package-fmu target/release/libqsls_fmu.so $(FMU) modelDescription.xml
 
 bench:
 	$(CARGO) bench --bench core

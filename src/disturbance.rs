@@ -167,8 +167,8 @@ impl Disturbances {
             return (Vector3::zeros(), Vector3::zeros());
         }
         let ts = self.cfg.sample_time_s;
-        // index of the last sample at or before t (robust to round-off in t = i·dt)
-        let due = (t / ts + 1e-9).floor().max(0.0) as u64;
+        // index of the last sample at or before t (robust to round-off in a host's clock)
+        let due = (t / ts + 1e-6).floor().max(0.0) as u64;
         while self.samples < due {
             self.d_load = Self::filter(&self.d_load, &self.u_load, &self.decay);
             self.d_quad = Self::filter(&self.d_quad, &self.u_quad, &self.decay);
@@ -176,7 +176,7 @@ impl Disturbances {
             self.draw();
         }
         let h = t - self.samples as f64 * ts;
-        if h <= 1e-9 * ts {
+        if h <= 1e-6 * ts {
             return (self.d_load, self.d_quad);
         }
         let decay = Vector3::from_fn(|i, _| (-self.cfg.rate[i] * h).exp());

@@ -89,13 +89,13 @@ impl Instance {
         }
     }
 
-    /// Pass a message to the host's logger (errors always; others if enabled).
+    /// Pass a message to the host's logger (Discard and Error always; others if enabled).
     pub fn log(&self, status: Status, category: &str, message: &str) {
         let enabled = LOG_CATEGORIES
             .iter()
             .position(|(c, _)| *c == category)
             .is_some_and(|i| self.categories[i]);
-        if !(status >= Status::Error || (self.logging_on && enabled)) {
+        if !(status >= Status::Discard || (self.logging_on && enabled)) {
             return;
         }
         emit(&self.sink, &self.name_c, status, category, message);

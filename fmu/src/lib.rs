@@ -6,9 +6,11 @@
 //! - [`instance`]: one instance: state machine, logging (safe Rust).
 //! - [`snapshot`]: the serialised FMU state format.
 //! - [`fmi2`]: the 34 exported C functions, each guarded.
+//! - [`host`]: a minimal Rust host that loads the built library through the C ABI.
 
 pub mod description;
 pub mod fmi2;
+pub mod host;
 pub mod instance;
 pub mod model;
 pub mod snapshot;

@@ -50,6 +50,10 @@ impl Builtin {
     }
 }
 
+/// How close (in control periods) a step's end may come to a grid point and still leave it
+/// to the next step.
+pub const GRID_TOLERANCE: f64 = 1e-6;
+
 /// Why a step stopped early.
 #[derive(Clone, Debug, PartialEq)]
 pub struct StepFailure {
@@ -318,13 +322,15 @@ impl Model {
     }
 
     /// `fmi2DoStep(t, h)`: update the law at every grid point `t0 + k·period` in `[t, t + h)`,
-    /// the inputs held at their values set at `t`.
+    /// the inputs held at their values set at `t`. A grid point within [`GRID_TOLERANCE`]
+    /// periods of `t + h` belongs to the next step, so the round-off of a host's clock
+    /// (`t += h`) never moves a sample.
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), StepFailure> {
         let period = self.period();
         let end = t + h;
         loop {
             let tk = self.t0 + self.next_sample as f64 * period;
-            if tk >= end - 1e-9 * period {
+            if tk >= end - GRID_TOLERANCE * period {
                 break;
             }
             if let Err(message) = self.sample(tk) {
