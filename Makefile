@@ -2,20 +2,32 @@
 #   make demo   builds everything and runs the paper's scenarios, printing their summaries
 #   make test   builds everything and runs the whole test suite
 CARGO ?= cargo
+PYTHON ?= python3
+VENV := .venv
+PY := $(VENV)/bin/python
 QSLS := target/release/qsls
 OUT ?= out
 
 FMU := target/fmu/QslsUdeController.fmu
 
-.PHONY: all build test demo bench clean fmu
+.PHONY: all build setup test demo bench clean fmu
 
 all: build
 
 build:
 	$(CARGO) build --release --workspace
 
-test:
+# The project's Python tooling (fmpy, numpy, pytest), pinned in requirements.txt.
+$(VENV)/.installed: requirements.txt
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --disable-pip-version-check -r requirements.txt
+	touch $@
+
+setup: $(VENV)/.installed
+
+test: fmu setup
 	$(CARGO) test --workspace --release
+	$(PY) -m pytest -q tests/python
 
 # The paper's simulation scenarios (Sec. VI), with and without the UDEs.
 demo: build
@@ -35,4 +47,4 @@ bench:
 
 clean:
 	$(CARGO) clean
-	rm -rf $(OUT)
+	rm -rf $(OUT) $(VENV)

@@ -16,7 +16,10 @@ pub const LOG_CATEGORIES: &[(&str, &str)] = &[
         "Life-cycle events: initialisation, reset, termination",
     ),
     ("logStatusWarning", "Calls that return fmi2Warning"),
-    ("logStatusDiscard", "Calls that return fmi2Discard (always logged)"),
+    (
+        "logStatusDiscard",
+        "Calls that return fmi2Discard (always logged)",
+    ),
     (
         "logStatusError",
         "Calls that return fmi2Error (always logged)",

@@ -306,14 +306,13 @@ fn get_values<T>(
         else {
             return inst.error(&format!("{func}: vr or value is NULL with nvr = {nvr}"));
         };
-        let mut tmp = vec![0.0; nvr];
-        let s = inst.get(func, kind, vrs, &mut tmp);
-        if s == Status::Ok {
-            for (o, v) in out.iter_mut().zip(tmp) {
-                *o = conv(v);
+        for (&v, o) in vrs.iter().zip(out.iter_mut()) {
+            match inst.model.check_vr(v, kind) {
+                Ok(i) => *o = conv(inst.model.values[i]),
+                Err(e) => return inst.error(&format!("{func}: {e}")),
             }
         }
-        s
+        Status::Ok
     })
 }
 
@@ -324,15 +323,14 @@ fn set_values<T: Copy>(
     vr: *const fmi2ValueReference,
     nvr: usize,
     values: *const T,
-    conv: fn(T) -> f64,
+    conv: fn(&[T]) -> std::borrow::Cow<'_, [f64]>,
 ) -> fmi2Status {
     guarded(c, func, SETTABLE, |inst| {
         let (Some(vrs), Some(vals)) = (unsafe { slice(vr, nvr) }, unsafe { slice(values, nvr) })
         else {
             return inst.error(&format!("{func}: vr or value is NULL with nvr = {nvr}"));
         };
-        let vals: Vec<f64> = vals.iter().map(|&v| conv(v)).collect();
-        inst.set(func, kind, vrs, &vals)
+        inst.set(func, kind, vrs, &conv(vals))
     })
 }
 
@@ -365,7 +363,9 @@ pub extern "C" fn fmi2SetReal(
     nvr: usize,
     value: *const c_double,
 ) -> fmi2Status {
-    set_values(c, "fmi2SetReal", Kind::Real, vr, nvr, value, |v| v)
+    set_values(c, "fmi2SetReal", Kind::Real, vr, nvr, value, |v| {
+        std::borrow::Cow::Borrowed(v)
+    })
 }
 
 #[unsafe(no_mangle)]
@@ -376,7 +376,7 @@ pub extern "C" fn fmi2SetInteger(
     value: *const c_int,
 ) -> fmi2Status {
     set_values(c, "fmi2SetInteger", Kind::Integer, vr, nvr, value, |v| {
-        v as f64
+        v.iter().map(|&x| x as f64).collect()
     })
 }
 

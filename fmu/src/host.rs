@@ -14,20 +14,34 @@ use std::ffi::{CStr, CString, c_char, c_double, c_int, c_void};
 use std::path::Path;
 use std::sync::Mutex;
 
-type Instantiate = unsafe extern "C" fn(*const c_char, c_int, *const c_char, *const c_char, *const fmi2CallbackFunctions, c_int, c_int) -> fmi2Component;
+type Instantiate = unsafe extern "C" fn(
+    *const c_char,
+    c_int,
+    *const c_char,
+    *const c_char,
+    *const fmi2CallbackFunctions,
+    c_int,
+    c_int,
+) -> fmi2Component;
 type Free = unsafe extern "C" fn(fmi2Component);
-type Setup = unsafe extern "C" fn(fmi2Component, c_int, c_double, c_double, c_int, c_double) -> c_int;
+type Setup =
+    unsafe extern "C" fn(fmi2Component, c_int, c_double, c_double, c_int, c_double) -> c_int;
 type Simple = unsafe extern "C" fn(fmi2Component) -> c_int;
-type GetReal = unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *mut c_double) -> c_int;
-type SetReal = unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const c_double) -> c_int;
-type GetInteger = unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *mut c_int) -> c_int;
-type SetInteger = unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const c_int) -> c_int;
+type GetReal =
+    unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *mut c_double) -> c_int;
+type SetReal =
+    unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const c_double) -> c_int;
+type GetInteger =
+    unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *mut c_int) -> c_int;
+type SetInteger =
+    unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const c_int) -> c_int;
 type DoStep = unsafe extern "C" fn(fmi2Component, c_double, c_double, c_int) -> c_int;
 type GetState = unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> c_int;
 type SetState = unsafe extern "C" fn(fmi2Component, fmi2FMUstate) -> c_int;
 type StateSize = unsafe extern "C" fn(fmi2Component, fmi2FMUstate, *mut usize) -> c_int;
 type Serialize = unsafe extern "C" fn(fmi2Component, fmi2FMUstate, *mut c_char, usize) -> c_int;
-type Deserialize = unsafe extern "C" fn(fmi2Component, *const c_char, usize, *mut fmi2FMUstate) -> c_int;
+type Deserialize =
+    unsafe extern "C" fn(fmi2Component, *const c_char, usize, *mut fmi2FMUstate) -> c_int;
 type RealStatus = unsafe extern "C" fn(fmi2Component, c_int, *mut c_double) -> c_int;
 type BoolStatus = unsafe extern "C" fn(fmi2Component, c_int, *mut c_int) -> c_int;
 
@@ -58,13 +72,39 @@ pub struct FmiLibrary {
 
 /// Every function an FMI 2.0 CS FMU must export.
 pub const FMI2_CS_FUNCTIONS: [&str; 34] = [
-    "fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2SetDebugLogging", "fmi2Instantiate", "fmi2FreeInstance",
-    "fmi2SetupExperiment", "fmi2EnterInitializationMode", "fmi2ExitInitializationMode", "fmi2Terminate", "fmi2Reset",
-    "fmi2GetReal", "fmi2GetInteger", "fmi2GetBoolean", "fmi2GetString", "fmi2SetReal", "fmi2SetInteger",
-    "fmi2SetBoolean", "fmi2SetString", "fmi2GetFMUstate", "fmi2SetFMUstate", "fmi2FreeFMUstate",
-    "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate", "fmi2DeSerializeFMUstate",
-    "fmi2GetDirectionalDerivative", "fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives", "fmi2DoStep",
-    "fmi2CancelStep", "fmi2GetStatus", "fmi2GetRealStatus", "fmi2GetIntegerStatus", "fmi2GetBooleanStatus",
+    "fmi2GetTypesPlatform",
+    "fmi2GetVersion",
+    "fmi2SetDebugLogging",
+    "fmi2Instantiate",
+    "fmi2FreeInstance",
+    "fmi2SetupExperiment",
+    "fmi2EnterInitializationMode",
+    "fmi2ExitInitializationMode",
+    "fmi2Terminate",
+    "fmi2Reset",
+    "fmi2GetReal",
+    "fmi2GetInteger",
+    "fmi2GetBoolean",
+    "fmi2GetString",
+    "fmi2SetReal",
+    "fmi2SetInteger",
+    "fmi2SetBoolean",
+    "fmi2SetString",
+    "fmi2GetFMUstate",
+    "fmi2SetFMUstate",
+    "fmi2FreeFMUstate",
+    "fmi2SerializedFMUstateSize",
+    "fmi2SerializeFMUstate",
+    "fmi2DeSerializeFMUstate",
+    "fmi2GetDirectionalDerivative",
+    "fmi2SetRealInputDerivatives",
+    "fmi2GetRealOutputDerivatives",
+    "fmi2DoStep",
+    "fmi2CancelStep",
+    "fmi2GetStatus",
+    "fmi2GetRealStatus",
+    "fmi2GetIntegerStatus",
+    "fmi2GetBooleanStatus",
     "fmi2GetStringStatus",
 ];
 
@@ -72,9 +112,11 @@ impl FmiLibrary {
     /// Load the library and look up all 34 functions.
     pub fn load(path: &Path) -> Result<Self, String> {
         // SAFETY: loading our own FMU library; its initialisers do nothing unusual.
-        let lib = unsafe { Library::new(path) }.map_err(|e| format!("cannot load {}: {e}", path.display()))?;
+        let lib = unsafe { Library::new(path) }
+            .map_err(|e| format!("cannot load {}: {e}", path.display()))?;
         for name in FMI2_CS_FUNCTIONS {
-            unsafe { lib.get::<*const c_void>(name.as_bytes()) }.map_err(|e| format!("{} lacks {name}: {e}", path.display()))?;
+            unsafe { lib.get::<*const c_void>(name.as_bytes()) }
+                .map_err(|e| format!("{} lacks {name}: {e}", path.display()))?;
         }
         macro_rules! f {
             ($name:literal) => {
@@ -111,10 +153,23 @@ impl FmiLibrary {
 /// Log lines an instance sent: `(status, category, message)`.
 pub type LogLines = Mutex<Vec<(i32, String, String)>>;
 
-unsafe extern "C" fn collect(env: *mut c_void, _name: *const c_char, status: c_int, category: *const c_char, _fmt: *const c_char, msg: *const c_char) {
+unsafe extern "C" fn collect(
+    env: *mut c_void,
+    _name: *const c_char,
+    status: c_int,
+    category: *const c_char,
+    _fmt: *const c_char,
+    msg: *const c_char,
+) {
     // SAFETY: env is the LogLines the host registered; strings are NUL-terminated.
     let lines = unsafe { &*(env as *const LogLines) };
-    let text = |p: *const c_char| if p.is_null() { String::new() } else { unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned() };
+    let text = |p: *const c_char| {
+        if p.is_null() {
+            String::new()
+        } else {
+            unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+        }
+    };
     if let Ok(mut l) = lines.lock() {
         l.push((status, text(category), text(msg)));
     }
@@ -130,10 +185,17 @@ pub struct HostInstance<'a> {
 
 impl<'a> HostInstance<'a> {
     /// `fmi2Instantiate` as Co-Simulation, with a logger that collects into `self.log`.
-    pub fn new(lib: &'a FmiLibrary, name: &str, guid: &str, logging_on: bool) -> Result<Self, String> {
+    pub fn new(
+        lib: &'a FmiLibrary,
+        name: &str,
+        guid: &str,
+        logging_on: bool,
+    ) -> Result<Self, String> {
         let log: Box<LogLines> = Box::new(Mutex::new(Vec::new()));
         // SAFETY: see the module doc on the logger's calling convention.
-        let logger: Logger = unsafe { std::mem::transmute::<unsafe extern "C" fn(_, _, _, _, _, _), Logger>(collect) };
+        let logger: Logger = unsafe {
+            std::mem::transmute::<unsafe extern "C" fn(_, _, _, _, _, _), Logger>(collect)
+        };
         let callbacks = Box::new(fmi2CallbackFunctions {
             logger: Some(logger),
             allocate_memory: None,
@@ -144,12 +206,30 @@ impl<'a> HostInstance<'a> {
         let (n, g) = (CString::new(name).unwrap(), CString::new(guid).unwrap());
         let res = c"file:///tmp/qsls-fmu/resources";
         // SAFETY: valid strings and callbacks that outlive the instance.
-        let c = unsafe { (lib.instantiate)(n.as_ptr(), 1, g.as_ptr(), res.as_ptr(), &*callbacks, 0, logging_on as c_int) };
+        let c = unsafe {
+            (lib.instantiate)(
+                n.as_ptr(),
+                1,
+                g.as_ptr(),
+                res.as_ptr(),
+                &*callbacks,
+                0,
+                logging_on as c_int,
+            )
+        };
         if c.is_null() {
-            let lines = log.lock().map(|l| l.iter().map(|x| x.2.clone()).collect::<Vec<_>>().join("; ")).unwrap_or_default();
+            let lines = log
+                .lock()
+                .map(|l| l.iter().map(|x| x.2.clone()).collect::<Vec<_>>().join("; "))
+                .unwrap_or_default();
             return Err(format!("fmi2Instantiate failed: {lines}"));
         }
-        Ok(HostInstance { lib, c, log, _callbacks: callbacks })
+        Ok(HostInstance {
+            lib,
+            c,
+            log,
+            _callbacks: callbacks,
+        })
     }
 
     /// setupExperiment(t0), enter and exit initialisation, with parameters set in between.
@@ -188,7 +268,15 @@ impl<'a> HostInstance<'a> {
 
     /// The messages logged so far, joined.
     pub fn log_text(&self) -> String {
-        self.log.lock().map(|l| l.iter().map(|x| format!("[{}] {}", x.1, x.2)).collect::<Vec<_>>().join("\n")).unwrap_or_default()
+        self.log
+            .lock()
+            .map(|l| {
+                l.iter()
+                    .map(|x| format!("[{}] {}", x.1, x.2))
+                    .collect::<Vec<_>>()
+                    .join("\n")
+            })
+            .unwrap_or_default()
     }
 }
 

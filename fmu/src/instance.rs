@@ -91,6 +91,9 @@ impl Instance {
 
     /// Pass a message to the host's logger (Discard and Error always; others if enabled).
     pub fn log(&self, status: Status, category: &str, message: &str) {
+        if status < Status::Discard && !self.logging_on {
+            return;
+        }
         let enabled = LOG_CATEGORIES
             .iter()
             .position(|(c, _)| *c == category)
@@ -137,25 +140,12 @@ impl Instance {
     /// `fmi2SetReal` / `fmi2SetInteger`: all values are checked before any is written.
     pub fn set(&mut self, func: &str, kind: Kind, vrs: &[u32], values: &[f64]) -> Status {
         let phase = self.phase();
-        let mut writes = Vec::with_capacity(vrs.len());
         for (&vr, &v) in vrs.iter().zip(values) {
-            match self.model.check_set(vr, kind, v, phase) {
-                Ok(i) => writes.push((i, v)),
-                Err(e) => return self.error(&format!("{func}: {e}; nothing was set")),
+            if let Err(e) = self.model.check_set(vr, kind, v, phase) {
+                return self.error(&format!("{func}: {e}; nothing was set"));
             }
         }
-        self.model.apply_set(&writes);
-        Status::Ok
-    }
-
-    /// `fmi2GetReal` / `fmi2GetInteger`.
-    pub fn get(&self, func: &str, kind: Kind, vrs: &[u32], out: &mut [f64]) -> Status {
-        for (&vr, o) in vrs.iter().zip(out.iter_mut()) {
-            match self.model.check_vr(vr, kind) {
-                Ok(i) => *o = self.model.values[i],
-                Err(e) => return self.error(&format!("{func}: {e}")),
-            }
-        }
+        self.model.apply_set(vrs, values);
         Status::Ok
     }
 

@@ -167,11 +167,13 @@ impl Model {
     }
 
     /// Write values already checked with [`Model::check_set`]; tunables take effect at once.
-    pub fn apply_set(&mut self, writes: &[(usize, f64)]) {
-        for &(i, v) in writes {
-            self.values[i] = v;
+    pub fn apply_set(&mut self, vrs: &[u32], values: &[f64]) {
+        let mut tunable = false;
+        for (&vr, &v) in vrs.iter().zip(values) {
+            self.values[vr as usize] = v;
+            tunable |= self.vars.list[vr as usize].variability == Variability::Tunable;
         }
-        if self.builtin.is_some() {
+        if tunable && self.builtin.is_some() {
             let (gains, yaw_d) = (self.gains(), self.values[self.ix().yaw_d]);
             self.controller.params.gains = gains;
             self.controller.params.yaw_d = yaw_d;

@@ -68,7 +68,7 @@ pub const UNITS: &[(&str, [i32; 4])] = &[
 ];
 
 /// Value references of every variable the model reads or writes.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Index {
     // inputs: the measurement
     pub load_position: [usize; 3],

@@ -3,8 +3,8 @@
 
 use controller::{Controller, ModelParams, UdeController, UdeParams};
 use qsls::disturbance::{DisturbanceConfig, Disturbances};
-use qsls::plant::analytic::{InitialState, PaperPlant};
 use qsls::plant::Plant;
+use qsls::plant::analytic::{InitialState, PaperPlant};
 use qsls_fmu::description::guid;
 use qsls_fmu::host::{FmiLibrary, HostInstance};
 use qsls_fmu::model::{attitude_from_quaternion, quaternion_from_attitude};
@@ -60,7 +60,12 @@ fn set_inputs(inst: &HostInstance, m: &controller::Measurement) -> c_int {
     let q = quaternion_from_attitude(&m.attitude);
     let mut vrs = Vec::new();
     let mut vals = Vec::new();
-    for (vr, v) in [(ix.load_position, m.load_position), (ix.load_velocity, m.load_velocity), (ix.quad_position, m.quad_position), (ix.quad_velocity, m.quad_velocity)] {
+    for (vr, v) in [
+        (ix.load_position, m.load_position),
+        (ix.load_velocity, m.load_velocity),
+        (ix.quad_position, m.quad_position),
+        (ix.quad_velocity, m.quad_velocity),
+    ] {
         vrs.extend(u(&vr));
         vals.extend(v.iter());
     }
@@ -73,7 +78,12 @@ fn set_inputs(inst: &HostInstance, m: &controller::Measurement) -> c_int {
 fn command(inst: &HostInstance) -> [f64; 4] {
     let ix = ix();
     let mut out = [0.0; 4];
-    let vrs = u(&[ix.thrust, ix.body_rates[0], ix.body_rates[1], ix.body_rates[2]]);
+    let vrs = u(&[
+        ix.thrust,
+        ix.body_rates[0],
+        ix.body_rates[1],
+        ix.body_rates[2],
+    ]);
     assert_eq!(inst.get_real(&vrs, &mut out), OK);
     out
 }
@@ -90,7 +100,10 @@ impl Rig {
     fn new(seed: u64) -> Self {
         Rig {
             plant: PaperPlant::new(ModelParams::default(), &InitialState::default()),
-            dist: Disturbances::new(&DisturbanceConfig { seed, ..Default::default() }),
+            dist: Disturbances::new(&DisturbanceConfig {
+                seed,
+                ..Default::default()
+            }),
             t: 0.0,
             steps: 0,
         }
@@ -108,7 +121,10 @@ impl Rig {
         assert_eq!(set_inputs(inst, &self.plant.measurement()), OK);
         assert_eq!(inst.do_step(self.t, H), OK, "{}", inst.log_text());
         let c = command(inst);
-        let cmd = controller::Command { thrust: c[0], body_rates: nalgebra::Vector3::new(c[1], c[2], c[3]) };
+        let cmd = controller::Command {
+            thrust: c[0],
+            body_rates: nalgebra::Vector3::new(c[1], c[2], c[3]),
+        };
         let f = self.dist.forces(self.t, H);
         self.plant.step(&cmd, &f, H);
         self.steps += 1;
@@ -125,20 +141,39 @@ fn closed_loop_through_the_c_abi_is_bit_identical_to_the_in_process_controller()
     rig.start(&inst);
     // In process: the same controller type, the same plant and disturbances.
     let mut ctl = UdeController::new(UdeParams::default());
-    let traj = qsls::scenario::TrajectoryConfig::Lissajous { v_d: 0.5, offset: [0.0; 3] }.build();
+    let traj = qsls::scenario::TrajectoryConfig::Lissajous {
+        v_d: 0.5,
+        offset: [0.0; 3],
+    }
+    .build();
     let mut plant = PaperPlant::new(ModelParams::default(), &InitialState::default());
-    let mut dist = Disturbances::new(&DisturbanceConfig { seed: 1, ..Default::default() });
+    let mut dist = Disturbances::new(&DisturbanceConfig {
+        seed: 1,
+        ..Default::default()
+    });
     for i in 0..20_000 {
         let t = i as f64 * H;
         let mut m = plant.measurement();
         m.attitude = attitude_from_quaternion(quaternion_from_attitude(&m.attitude)).unwrap();
         let out = ctl.update(t, &m, &traj.sample(t)).unwrap();
         let via_fmu = rig.step(&inst);
-        let direct = [out.command.thrust, out.command.body_rates.x, out.command.body_rates.y, out.command.body_rates.z];
-        assert_eq!(via_fmu.map(f64::to_bits), direct.map(f64::to_bits), "differ at t = {t}");
+        let direct = [
+            out.command.thrust,
+            out.command.body_rates.x,
+            out.command.body_rates.y,
+            out.command.body_rates.z,
+        ];
+        assert_eq!(
+            via_fmu.map(f64::to_bits),
+            direct.map(f64::to_bits),
+            "differ at t = {t}"
+        );
         plant.step(&out.command, &dist.forces(t, H), H);
     }
-    assert_eq!(rig.plant.state, plant.state, "the two plants ended in different states");
+    assert_eq!(
+        rig.plant.state, plant.state,
+        "the two plants ended in different states"
+    );
     // and it tracked: the error is small at the end
     let mut e = [0.0];
     inst.get_real(&[ix().e_p_norm as u32], &mut e);
@@ -146,9 +181,17 @@ fn closed_loop_through_the_c_abi_is_bit_identical_to_the_in_process_controller()
 }
 
 fn expect_error(inst: &HostInstance, status: c_int, want: c_int, needle: &str) {
-    assert_eq!(status, want, "status for '{needle}'; log:\n{}", inst.log_text());
+    assert_eq!(
+        status,
+        want,
+        "status for '{needle}'; log:\n{}",
+        inst.log_text()
+    );
     let log = inst.log_text();
-    assert!(log.contains(needle), "log should mention '{needle}':\n{log}");
+    assert!(
+        log.contains(needle),
+        "log should mention '{needle}':\n{log}"
+    );
 }
 
 fn running(lib: &FmiLibrary) -> (HostInstance<'_>, Rig) {
@@ -176,10 +219,19 @@ fn non_finite_input_is_refused_with_error_and_reset_recovers() {
 #[test]
 fn non_positive_mass_and_cable_length_are_refused() {
     let lib = lib();
-    for (vr, name) in [(ix().m_l, "model.m_l"), (ix().m_q, "model.m_q"), (ix().ell, "model.ell")] {
+    for (vr, name) in [
+        (ix().m_l, "model.m_l"),
+        (ix().m_q, "model.m_q"),
+        (ix().ell, "model.ell"),
+    ] {
         let inst = HostInstance::new(&lib, "m", &guid(), false).unwrap();
         unsafe { (lib.enter_initialization_mode)(inst.c) };
-        expect_error(&inst, inst.set_real(&[vr as u32], &[0.0]), ERROR, &format!("{name} = 0 must be > 0"));
+        expect_error(
+            &inst,
+            inst.set_real(&[vr as u32], &[0.0]),
+            ERROR,
+            &format!("{name} = 0 must be > 0"),
+        );
         let inst = HostInstance::new(&lib, "m", &guid(), false).unwrap();
         expect_error(&inst, inst.set_real(&[vr as u32], &[-1.0]), ERROR, name);
     }
@@ -188,7 +240,12 @@ fn non_positive_mass_and_cable_length_are_refused() {
 #[test]
 fn bad_step_sizes_and_mismatched_communication_points_are_refused() {
     let lib = lib();
-    for (t, h, needle) in [(0.0, 0.0, "must be positive"), (0.0, -1e-3, "must be positive"), (0.0, f64::NAN, "must be positive"), (0.5, H, "does not match")] {
+    for (t, h, needle) in [
+        (0.0, 0.0, "must be positive"),
+        (0.0, -1e-3, "must be positive"),
+        (0.0, f64::NAN, "must be positive"),
+        (0.5, H, "does not match"),
+    ] {
         let (inst, _rig) = running(&lib);
         expect_error(&inst, inst.do_step(t, h), ERROR, needle);
     }
@@ -197,18 +254,34 @@ fn bad_step_sizes_and_mismatched_communication_points_are_refused() {
 #[test]
 fn wrong_guid_and_null_callbacks_give_no_instance() {
     let lib = lib();
-    let err = HostInstance::new(&lib, "g", "{00000000-0000-0000-0000-000000000000}", false).err().unwrap();
+    let err = HostInstance::new(&lib, "g", "{00000000-0000-0000-0000-000000000000}", false)
+        .err()
+        .unwrap();
     assert!(err.contains("does not match"), "{err}");
     let name = c"n";
     let g = std::ffi::CString::new(guid()).unwrap();
-    let c = unsafe { (lib.instantiate)(name.as_ptr(), 1, g.as_ptr(), std::ptr::null(), std::ptr::null(), 0, 0) };
+    let c = unsafe {
+        (lib.instantiate)(
+            name.as_ptr(),
+            1,
+            g.as_ptr(),
+            std::ptr::null(),
+            std::ptr::null(),
+            0,
+            0,
+        )
+    };
     assert!(c.is_null());
     // Model Exchange is refused too
     let inst = HostInstance::new(&lib, "x", &guid(), false).unwrap();
     let cb = inst._callbacks_ptr();
     let c = unsafe { (lib.instantiate)(name.as_ptr(), 0, g.as_ptr(), std::ptr::null(), cb, 0, 0) };
     assert!(c.is_null());
-    assert!(inst.log_text().contains("Co-Simulation (1) only"), "{}", inst.log_text());
+    assert!(
+        inst.log_text().contains("Co-Simulation (1) only"),
+        "{}",
+        inst.log_text()
+    );
 }
 
 #[test]
@@ -216,12 +289,22 @@ fn unknown_value_references_null_arrays_and_outputs_are_refused() {
     let lib = lib();
     let (inst, _) = running(&lib);
     let mut out = [0.0];
-    expect_error(&inst, inst.get_real(&[9999], &mut out), ERROR, "unknown value reference 9999");
+    expect_error(
+        &inst,
+        inst.get_real(&[9999], &mut out),
+        ERROR,
+        "unknown value reference 9999",
+    );
     let (inst, _) = running(&lib);
     let s = unsafe { (lib.get_real)(inst.c, std::ptr::null(), 2, out.as_mut_ptr()) };
     expect_error(&inst, s, ERROR, "NULL with nvr = 2");
     let (inst, _) = running(&lib);
-    expect_error(&inst, inst.set_real(&[ix().thrust as u32], &[1.0]), ERROR, "is an output");
+    expect_error(
+        &inst,
+        inst.set_real(&[ix().thrust as u32], &[1.0]),
+        ERROR,
+        "is an output",
+    );
     let inst = HostInstance::new(&lib, "k", &guid(), false).unwrap();
     let v: c_int = 7;
     let s = unsafe { (lib.set_integer)(inst.c, &(ix().trajectory_kind as u32), 1, &v) };
@@ -235,9 +318,18 @@ fn fixed_parameters_cannot_change_after_initialisation_but_tunable_gains_can() {
     let lib = lib();
     let (inst, mut rig) = running(&lib);
     rig.step(&inst);
-    assert_eq!(inst.set_real(&[ix().gains[6] as u32], &[5.0]), OK, "k_l is tunable");
+    assert_eq!(
+        inst.set_real(&[ix().gains[6] as u32], &[5.0]),
+        OK,
+        "k_l is tunable"
+    );
     rig.step(&inst);
-    expect_error(&inst, inst.set_real(&[ix().m_l as u32], &[0.03]), ERROR, "fixed parameter");
+    expect_error(
+        &inst,
+        inst.set_real(&[ix().m_l as u32], &[0.03]),
+        ERROR,
+        "fixed parameter",
+    );
 }
 
 #[test]
@@ -246,12 +338,22 @@ fn calls_out_of_order_are_refused_and_leave_the_instance_usable() {
     let inst = HostInstance::new(&lib, "o", &guid(), false).unwrap();
     expect_error(&inst, inst.do_step(0.0, H), ERROR, "illegal call sequence");
     let s = unsafe { (lib.exit_initialization_mode)(inst.c) };
-    expect_error(&inst, s, ERROR, "fmi2ExitInitializationMode: not allowed in state Instantiated");
+    expect_error(
+        &inst,
+        s,
+        ERROR,
+        "fmi2ExitInitializationMode: not allowed in state Instantiated",
+    );
     let mut rig = Rig::new(1);
     rig.start(&inst); // still works
     rig.step(&inst);
     let s = unsafe { (lib.enter_initialization_mode)(inst.c) };
-    expect_error(&inst, s, ERROR, "fmi2EnterInitializationMode: not allowed in state StepComplete");
+    expect_error(
+        &inst,
+        s,
+        ERROR,
+        "fmi2EnterInitializationMode: not allowed in state StepComplete",
+    );
     rig.step(&inst);
 }
 
@@ -263,15 +365,28 @@ fn a_law_that_cannot_be_evaluated_discards_the_step_and_reports_how_far_it_got()
     rig.step(&inst);
     // a zero quaternion is not an attitude
     assert_eq!(inst.set_real(&u(&ix().attitude), &[0.0; 4]), OK);
-    expect_error(&inst, inst.do_step(rig.t, 5.0 * H), DISCARD, "quad.attitude");
+    expect_error(
+        &inst,
+        inst.do_step(rig.t, 5.0 * H),
+        DISCARD,
+        "quad.attitude",
+    );
     let (mut last, mut terminated) = (f64::NAN, -1);
     unsafe {
         assert_eq!((lib.get_real_status)(inst.c, 2, &mut last), OK);
         assert_eq!((lib.get_boolean_status)(inst.c, 3, &mut terminated), OK);
     }
-    assert!((last - rig.t).abs() < 1e-12, "last successful time {last}, expected {}", rig.t);
+    assert!(
+        (last - rig.t).abs() < 1e-12,
+        "last successful time {last}, expected {}",
+        rig.t
+    );
     assert_eq!(terminated, 0);
-    assert_eq!(inst.do_step(rig.t, H), ERROR, "after a discard the step may not be retried without restoring state");
+    assert_eq!(
+        inst.do_step(rig.t, H),
+        ERROR,
+        "after a discard the step may not be retried without restoring state"
+    );
 }
 
 #[test]
@@ -298,7 +413,10 @@ fn interleaved_and_threaded_instances_are_independent() {
     let steps = 3000;
     let (ref_a, ref_b) = (run_alone(&lib, 11, steps), run_alone(&lib, 12, steps));
     // interleaved in one thread
-    let (ia, ib) = (HostInstance::new(&lib, "a", &guid(), false).unwrap(), HostInstance::new(&lib, "b", &guid(), false).unwrap());
+    let (ia, ib) = (
+        HostInstance::new(&lib, "a", &guid(), false).unwrap(),
+        HostInstance::new(&lib, "b", &guid(), false).unwrap(),
+    );
     let (mut ra, mut rb) = (Rig::new(11), Rig::new(12));
     ra.start(&ia);
     rb.start(&ib);
@@ -341,17 +459,30 @@ fn state_get_set_and_serialize_round_trips_continue_bit_identically() {
         assert_eq!((lib.serialize)(inst.c, st, bytes.as_mut_ptr(), size), OK);
         bytes
     };
-    let saved_rig = Rig { plant: rig.plant.clone(), dist: rig.dist.clone(), t: rig.t, steps: rig.steps };
+    let saved_rig = Rig {
+        plant: rig.plant.clone(),
+        dist: rig.dist.clone(),
+        t: rig.t,
+        steps: rig.steps,
+    };
     let first: Vec<_> = (0..1000).map(|_| rig.step(&inst)).collect();
     // restore in memory
     unsafe { assert_eq!((lib.set_fmu_state)(inst.c, st), OK) };
-    let mut r2 = Rig { plant: saved_rig.plant.clone(), dist: saved_rig.dist.clone(), t: saved_rig.t, steps: saved_rig.steps };
+    let mut r2 = Rig {
+        plant: saved_rig.plant.clone(),
+        dist: saved_rig.dist.clone(),
+        t: saved_rig.t,
+        steps: saved_rig.steps,
+    };
     let second: Vec<_> = (0..1000).map(|_| r2.step(&inst)).collect();
     assert_eq!(first, second, "set FMU state");
     // restore from bytes into another instance
     let other = HostInstance::new(&lib, "t", &guid(), false).unwrap();
     unsafe {
-        assert_eq!((lib.deserialize)(other.c, bytes.as_ptr(), size, &mut restored), OK);
+        assert_eq!(
+            (lib.deserialize)(other.c, bytes.as_ptr(), size, &mut restored),
+            OK
+        );
         assert_eq!((lib.set_fmu_state)(other.c, restored), OK);
         assert_eq!((lib.free_fmu_state)(other.c, &mut restored), OK);
         assert_eq!((lib.free_fmu_state)(inst.c, &mut st), OK);

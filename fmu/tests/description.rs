@@ -12,7 +12,10 @@ fn committed() -> String {
 
 #[test]
 fn committed_model_description_is_current() {
-    assert!(committed() == model_description(), "modelDescription.xml is stale: regenerate it with `make fmu` and commit it");
+    assert!(
+        committed() == model_description(),
+        "modelDescription.xml is stale: regenerate it with `make fmu` and commit it"
+    );
 }
 
 #[test]
@@ -21,7 +24,11 @@ fn guid_is_the_hash_of_the_description_without_it() {
     let g = guid();
     assert!(xml.contains(&format!("guid=\"{g}\"")));
     let blank = xml.replacen(&format!("guid=\"{g}\""), "guid=\"\"", 1);
-    let h: String = Sha256::digest(blank.as_bytes()).iter().take(4).map(|b| format!("{b:02x}")).collect();
+    let h: String = Sha256::digest(blank.as_bytes())
+        .iter()
+        .take(4)
+        .map(|b| format!("{b:02x}"))
+        .collect();
     assert!(g.starts_with(&format!("{{{h}")), "{g} vs hash {h}");
 }
 
@@ -31,8 +38,17 @@ fn variable_table_is_consistent() {
     let mut names = std::collections::HashSet::new();
     for v in &vars.list {
         assert!(names.insert(v.name.clone()), "duplicate name {}", v.name);
-        assert!(v.unit.is_empty() || UNITS.iter().any(|(u, _)| *u == v.unit), "{}: undeclared unit {}", v.name, v.unit);
-        assert!(v.causality == Causality::Output || v.check(v.start).is_ok(), "{}: start out of range", v.name);
+        assert!(
+            v.unit.is_empty() || UNITS.iter().any(|(u, _)| *u == v.unit),
+            "{}: undeclared unit {}",
+            v.name,
+            v.unit
+        );
+        assert!(
+            v.causality == Causality::Output || v.check(v.start).is_ok(),
+            "{}: start out of range",
+            v.name
+        );
     }
     let ix = &vars.index;
     assert_eq!(vars.list[ix.thrust].name, "command.thrust");
