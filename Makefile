@@ -14,18 +14,25 @@ FMU := target/fmu/QslsUdeController.fmu
 
 all: build
 
-build:
+build: setup
 	$(CARGO) build --release --workspace
 
-# The project's Python tooling (fmpy, numpy, pytest), pinned in requirements.txt.
+# The project's Python tooling (fmpy, numpy, pytest, mujoco), pinned in requirements.txt.
 $(VENV)/.installed: requirements.txt
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --disable-pip-version-check -r requirements.txt
 	touch $@
 
-setup: $(VENV)/.installed
+# MuJoCo 3.17.0's library from the mujoco wheel, where .cargo/config.toml points mujoco-rs.
+MUJOCO_LIB := .mujoco/lib/libmujoco.so
+$(MUJOCO_LIB): $(VENV)/.installed
+	mkdir -p .mujoco/lib
+	cp "$$($(PY) -c 'import mujoco, os; print(os.path.dirname(mujoco.__file__))')/libmujoco.so.3.17.0" .mujoco/lib/
+	ln -sf libmujoco.so.3.17.0 $(MUJOCO_LIB)
 
-test: fmu setup
+setup: $(VENV)/.installed $(MUJOCO_LIB)
+
+test: fmu
 	$(CARGO) test --workspace --release
 	$(PY) -m pytest -q tests/python
 

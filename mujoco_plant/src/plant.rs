@@ -1,0 +1,159 @@
+//! The plant simulated by MuJoCo 3.17: physics at `VehicleParams::timestep`, the flight
+//! controller (rate loop and mixer) run before every physics step, disturbances as
+//! `xfrc_applied`, state reported in the paper's frame (conversion in `frame.rs` only).
+
+use crate::frame::{flip, mj_quat_from_paper_rotation, paper_rotation_from_mj_quat};
+use crate::mjcf::model_xml;
+use crate::state::{RigidState, StepReport};
+use crate::vehicle::{FlightController, RateLoopParams, VehicleParams};
+use controller::Command;
+use mujoco_rs::prelude::*;
+use mujoco_rs::wrappers::mj_model::MjtObjBase;
+use nalgebra::{Vector3, Vector4};
+
+/// The MuJoCo plant.
+pub struct MujocoPlant {
+    data: MjData<Box<MjModel>>,
+    pub params: VehicleParams,
+    flight: FlightController,
+    quad_qpos: usize,
+    quad_qvel: usize,
+    load_qpos: usize,
+    load_qvel: usize,
+    quad_body: usize,
+    load_body: usize,
+    tension_adr: usize,
+    report: StepReport,
+}
+
+fn id(model: &MjModel, kind: MjtObjBase, name: &str) -> Result<usize, String> {
+    model
+        .name_to_id(kind, name)
+        .ok_or_else(|| format!("generated model lacks '{name}'"))
+}
+
+impl MujocoPlant {
+    /// Build the model from `params` and place it in `initial` (paper frame).
+    pub fn new(
+        params: VehicleParams,
+        rate_loop: RateLoopParams,
+        initial: &RigidState,
+    ) -> Result<Self, String> {
+        params.validate()?;
+        let model = MjModel::from_xml_string(&model_xml(&params))
+            .map_err(|e| format!("MuJoCo rejected the generated model: {e}"))?;
+        let quad_joint = id(&model, MjtObjBase::mjOBJ_JOINT, "quad_free")?;
+        let load_joint = id(&model, MjtObjBase::mjOBJ_JOINT, "load_free")?;
+        let sensor = id(&model, MjtObjBase::mjOBJ_SENSOR, "cable_tension")?;
+        let mut plant = MujocoPlant {
+            quad_qpos: model.jnt_qposadr()[quad_joint] as usize,
+            quad_qvel: model.jnt_dofadr()[quad_joint] as usize,
+            load_qpos: model.jnt_qposadr()[load_joint] as usize,
+            load_qvel: model.jnt_dofadr()[load_joint] as usize,
+            quad_body: id(&model, MjtObjBase::mjOBJ_BODY, "quad")?,
+            load_body: id(&model, MjtObjBase::mjOBJ_BODY, "load")?,
+            tension_adr: model.sensor_adr()[sensor] as usize,
+            data: MjData::new(Box::new(model)),
+            flight: FlightController::new(&params, &rate_loop),
+            params,
+            report: StepReport::default(),
+        };
+        plant.set_state(initial);
+        Ok(plant)
+    }
+
+    /// Put the system in `s` (paper frame) and recompute derived quantities.
+    pub fn set_state(&mut self, s: &RigidState) {
+        let (qq, ql) = (self.quad_qpos, self.load_qpos);
+        let (vq, vl) = (self.quad_qvel, self.load_qvel);
+        let qpos = self.data.qpos_mut();
+        let p = flip(&s.p_q);
+        qpos[qq..qq + 3].copy_from_slice(p.as_slice());
+        qpos[qq + 3..qq + 7].copy_from_slice(&mj_quat_from_paper_rotation(&s.attitude));
+        let p = flip(&s.p_l);
+        qpos[ql..ql + 3].copy_from_slice(p.as_slice());
+        qpos[ql + 3..ql + 7].copy_from_slice(&[1.0, 0.0, 0.0, 0.0]);
+        let qvel = self.data.qvel_mut();
+        // free joint: world-frame linear velocity, then body-frame angular velocity
+        qvel[vq..vq + 3].copy_from_slice(flip(&s.v_q).as_slice());
+        qvel[vq + 3..vq + 6].copy_from_slice(flip(&s.body_rates).as_slice());
+        qvel[vl..vl + 3].copy_from_slice(flip(&s.v_l).as_slice());
+        qvel[vl + 3..vl + 6].copy_from_slice(&[0.0; 3]);
+        self.data
+            .act_mut()
+            .copy_from_slice(s.rotor_thrusts.as_slice());
+        self.data.forward();
+        self.report = StepReport {
+            tension: self.data.sensordata()[self.tension_adr],
+            slack: self.is_slack(),
+            saturated: false,
+        };
+    }
+
+    /// The state in the paper's frame.
+    pub fn state(&self) -> RigidState {
+        let (qq, ql) = (self.quad_qpos, self.load_qpos);
+        let (vq, vl) = (self.quad_qvel, self.load_qvel);
+        let qpos = self.data.qpos();
+        let qvel = self.data.qvel();
+        let v = |s: &[f64], a: usize| flip(&Vector3::new(s[a], s[a + 1], s[a + 2]));
+        let act = self.data.act();
+        RigidState {
+            p_q: v(qpos, qq),
+            v_q: v(qvel, vq),
+            attitude: paper_rotation_from_mj_quat(&qpos[qq + 3..qq + 7]),
+            body_rates: v(qvel, vq + 3),
+            p_l: v(qpos, ql),
+            v_l: v(qvel, vl),
+            rotor_thrusts: Vector4::new(act[0], act[1], act[2], act[3]),
+        }
+    }
+
+    fn is_slack(&self) -> bool {
+        let s = self.state();
+        (s.tether(&Vector3::from(self.params.tether_offset)) - s.p_l).norm()
+            < self.params.model.ell - 1e-6
+    }
+
+    /// One physics step: the flight controller turns `(T, ω_Q)` into rotor commands, the
+    /// external forces (paper frame, at the centres of mass) go to `xfrc_applied`, `mj_step`.
+    pub fn step(
+        &mut self,
+        command: &Command,
+        load_force: &Vector3<f64>,
+        quad_force: &Vector3<f64>,
+    ) {
+        let rates = self.state().body_rates;
+        let rotors = self
+            .flight
+            .rotor_command(command.thrust, &command.body_rates, &rates);
+        self.data
+            .ctrl_mut()
+            .copy_from_slice(rotors.thrusts.as_slice());
+        let (fq, fl) = (flip(quad_force), flip(load_force));
+        let (bq, bl) = (self.quad_body, self.load_body);
+        let x = self.data.xfrc_applied_mut();
+        x[bq] = [fq.x, fq.y, fq.z, 0.0, 0.0, 0.0];
+        x[bl] = [fl.x, fl.y, fl.z, 0.0, 0.0, 0.0];
+        self.data.step();
+        self.report = StepReport {
+            tension: self.data.sensordata()[self.tension_adr],
+            slack: self.is_slack(),
+            saturated: rotors.saturated,
+        };
+    }
+
+    pub fn report(&self) -> StepReport {
+        self.report
+    }
+
+    /// Simulation time [s].
+    pub fn time(&self) -> f64 {
+        self.data.ffi().time
+    }
+
+    /// Total count of MuJoCo warnings raised so far.
+    pub fn warnings(&self) -> i32 {
+        self.data.ffi().warning.iter().map(|w| w.number).sum()
+    }
+}

@@ -1,0 +1,249 @@
+//! The vehicle as data: the one source of the MuJoCo model (`mjcf.rs`) and of the rigid
+//! analytic plant, and the flight controller both plants share (body-rate loop and mixer, as a
+//! real flight controller runs them). Paper frame: inertial `e3` down, body frame
+//! forward-right-down.
+
+use controller::ModelParams;
+use controller::math::e3;
+use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
+use serde::{Deserialize, Serialize};
+
+/// Physical parameters of the quadrotor, load and cable. Where the paper gives no value, the
+/// default is an assumption for a 210 g quadrotor and says so.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct VehicleParams {
+    /// True masses, cable length and gravity. Default: the paper's (Sec. VI).
+    pub model: ModelParams,
+    /// Principal moments of inertia of the quadrotor `[J_xx, J_yy, J_zz]` [kg m²], body frame.
+    /// Assumption (the paper gives none): `[2.4e-4, 2.4e-4, 4.4e-4]`, a 210 g quadrotor with
+    /// 8 cm arms.
+    pub inertia: [f64; 3],
+    /// Distance of each rotor from the centre of mass [m], X configuration. Assumption: 0.08.
+    pub arm_length: f64,
+    /// Largest thrust of one rotor [N]. Assumption: 1.5 (thrust-to-weight 2.35 with the load).
+    pub max_rotor_thrust: f64,
+    /// Yaw reaction torque per newton of rotor thrust `c_τ` [m]. Assumption: 0.006.
+    pub yaw_torque_coefficient: f64,
+    /// First-order motor lag `τ_m` [s] from commanded to actual rotor thrust. Assumption: 0.02.
+    pub motor_time_constant: f64,
+    /// Tether point in the body frame, relative to the centre of mass [m] (Fig 1c). Default 0.
+    pub tether_offset: [f64; 3],
+    /// Axial stiffness of the taut cable [N/m]; sets MuJoCo's `solreflimit` (see
+    /// [`VehicleParams::cable_time_constant`]). Default 1e4.
+    pub cable_stiffness: f64,
+    /// Physics step [s]. Default 1e-3.
+    pub timestep: f64,
+}
+
+impl Default for VehicleParams {
+    fn default() -> Self {
+        VehicleParams {
+            model: ModelParams::default(),
+            inertia: [2.4e-4, 2.4e-4, 4.4e-4],
+            arm_length: 0.08,
+            max_rotor_thrust: 1.5,
+            yaw_torque_coefficient: 0.006,
+            motor_time_constant: 0.02,
+            tether_offset: [0.0; 3],
+            cable_stiffness: 1e4,
+            timestep: 1e-3,
+        }
+    }
+}
+
+/// Rotor `i`: position in the body frame and the sign of its yaw reaction about body `+z` (down).
+pub const ROTOR_LAYOUT: [(f64, f64, f64); 4] = [
+    // (x forward, y right) as multiples of arm/√2, yaw sign
+    (1.0, 1.0, 1.0),   // front right
+    (-1.0, -1.0, 1.0), // back left
+    (1.0, -1.0, -1.0), // front left
+    (-1.0, 1.0, -1.0), // back right
+];
+
+impl VehicleParams {
+    pub fn validate(&self) -> Result<(), String> {
+        self.model.validate()?;
+        let positive = [
+            ("inertia[0]", self.inertia[0]),
+            ("inertia[1]", self.inertia[1]),
+            ("inertia[2]", self.inertia[2]),
+            ("arm_length", self.arm_length),
+            ("max_rotor_thrust", self.max_rotor_thrust),
+            ("yaw_torque_coefficient", self.yaw_torque_coefficient),
+            ("motor_time_constant", self.motor_time_constant),
+            ("cable_stiffness", self.cable_stiffness),
+            ("timestep", self.timestep),
+        ];
+        for (name, v) in positive {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(format!(
+                    "vehicle.{name} must be finite and positive, got {v}"
+                ));
+            }
+        }
+        if self.tether_offset.iter().any(|x| !x.is_finite()) {
+            return Err("vehicle.tether_offset must be finite".into());
+        }
+        Ok(())
+    }
+
+    /// `J` [kg m²], body frame.
+    pub fn inertia_matrix(&self) -> Matrix3<f64> {
+        Matrix3::from_diagonal(&Vector3::from(self.inertia))
+    }
+
+    /// Rotor `i`'s position in the body frame [m].
+    pub fn rotor_position(&self, i: usize) -> Vector3<f64> {
+        let (x, y, _) = ROTOR_LAYOUT[i];
+        Vector3::new(x, y, 0.0) * (self.arm_length / 2f64.sqrt())
+    }
+
+    /// Allocation `[T, τ_x, τ_y, τ_z] = A f`: thrust `f_i` along body `-e3` at `r_i` gives the
+    /// torque `r_i × (-f_i e3)`, plus the yaw reaction `s_i c_τ f_i e3` (body frame).
+    pub fn allocation(&self) -> Matrix4<f64> {
+        let mut a = Matrix4::zeros();
+        for i in 0..4 {
+            let r = self.rotor_position(i);
+            let torque =
+                r.cross(&(-e3())) + e3() * (ROTOR_LAYOUT[i].2 * self.yaw_torque_coefficient);
+            a[(0, i)] = 1.0;
+            a[(1, i)] = torque.x;
+            a[(2, i)] = torque.y;
+            a[(3, i)] = torque.z;
+        }
+        a
+    }
+
+    /// Rotor thrusts at static hover with the load hanging [N].
+    pub fn hover_rotor_thrust(&self) -> f64 {
+        (self.model.m_q + self.model.m_l) * self.model.g / 4.0
+    }
+
+    /// The cable's constraint time constant for MuJoCo's `solreflimit` [s]: a taut cable of
+    /// stiffness `k` between the two masses oscillates at `ω = √(k/μ)`, `μ = m_Q m_L/(m_Q+m_L)`,
+    /// so `timeconst = 1/ω`, but not below `2·timestep` (MuJoCo's own floor for stability).
+    pub fn cable_time_constant(&self) -> f64 {
+        let ModelParams { m_q, m_l, .. } = self.model;
+        let mu = m_q * m_l / (m_q + m_l);
+        (mu / self.cable_stiffness).sqrt().max(2.0 * self.timestep)
+    }
+}
+
+/// Body-rate loop gains.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RateLoopParams {
+    /// Proportional gains on the body-rate error `[x, y, z]` [1/s]. Default `[40, 40, 20]`.
+    pub gains: [f64; 3],
+}
+
+impl Default for RateLoopParams {
+    fn default() -> Self {
+        RateLoopParams {
+            gains: [40.0, 40.0, 20.0],
+        }
+    }
+}
+
+/// The flight controller both plants run at the physics rate: body-rate loop
+/// `τ = J K (ω_cmd - Ω) + Ω × J Ω`, then the mixer `f = A⁻¹ [T, τ]` clamped to
+/// `[0, f_max]` per rotor.
+#[derive(Clone, Debug)]
+pub struct FlightController {
+    j: Matrix3<f64>,
+    k: Matrix3<f64>,
+    inverse_allocation: Matrix4<f64>,
+    max: f64,
+}
+
+/// What the flight controller commands the rotors.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RotorCommand {
+    /// Per-rotor thrust commands [N], after clamping.
+    pub thrusts: Vector4<f64>,
+    /// Whether any rotor hit its limit.
+    pub saturated: bool,
+}
+
+impl FlightController {
+    pub fn new(v: &VehicleParams, r: &RateLoopParams) -> Self {
+        FlightController {
+            j: v.inertia_matrix(),
+            k: Matrix3::from_diagonal(&Vector3::from(r.gains)),
+            inverse_allocation: v
+                .allocation()
+                .try_inverse()
+                .expect("the X layout's allocation is invertible"),
+            max: v.max_rotor_thrust,
+        }
+    }
+
+    /// Rotor commands for the collective thrust `T` [N], commanded body rates [rad/s] and the
+    /// measured body rates `Ω` [rad/s] (body frame).
+    pub fn rotor_command(
+        &self,
+        thrust: f64,
+        rates_cmd: &Vector3<f64>,
+        rates: &Vector3<f64>,
+    ) -> RotorCommand {
+        let torque = self.j * (self.k * (rates_cmd - rates)) + rates.cross(&(self.j * rates));
+        let wanted = self.inverse_allocation * Vector4::new(thrust, torque.x, torque.y, torque.z);
+        let thrusts = wanted.map(|f| f.clamp(0.0, self.max));
+        RotorCommand {
+            thrusts,
+            saturated: thrusts != wanted,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn mixer_reproduces_thrust_and_torque_inside_the_limits() {
+        let v = VehicleParams::default();
+        let fc = FlightController::new(&v, &RateLoopParams::default());
+        let cmd = fc.rotor_command(2.5, &Vector3::new(0.3, -0.2, 0.1), &Vector3::zeros());
+        assert!(!cmd.saturated);
+        let back = v.allocation() * cmd.thrusts;
+        let torque = v.inertia_matrix()
+            * (Matrix3::from_diagonal(&Vector3::new(40.0, 40.0, 20.0))
+                * Vector3::new(0.3, -0.2, 0.1));
+        assert_relative_eq!(
+            back,
+            Vector4::new(2.5, torque.x, torque.y, torque.z),
+            epsilon = 1e-12
+        );
+    }
+
+    #[test]
+    fn positive_roll_rate_command_raises_the_left_rotors() {
+        // body y is right; a positive roll (about x forward) lifts the left side: rotors with y < 0
+        let v = VehicleParams::default();
+        let fc = FlightController::new(&v, &RateLoopParams::default());
+        let f = fc
+            .rotor_command(2.5, &Vector3::new(1.0, 0.0, 0.0), &Vector3::zeros())
+            .thrusts;
+        for i in 0..4 {
+            let y = v.rotor_position(i).y;
+            assert_eq!(f[i] > 2.5 / 4.0, y < 0.0, "rotor {i}");
+        }
+    }
+
+    #[test]
+    fn saturation_is_reported() {
+        let v = VehicleParams::default();
+        let fc = FlightController::new(&v, &RateLoopParams::default());
+        assert!(
+            fc.rotor_command(10.0, &Vector3::zeros(), &Vector3::zeros())
+                .saturated
+        );
+        assert!(
+            fc.rotor_command(-1.0, &Vector3::zeros(), &Vector3::zeros())
+                .saturated
+        );
+    }
+}
