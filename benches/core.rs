@@ -45,7 +45,7 @@ fn whole_run(c: &mut Criterion) {
     let mut g = c.benchmark_group("whole_run");
     g.sample_size(10).measurement_time(Duration::from_secs(10));
     g.bench_function("sim_lissajous_60s_1khz", |b| {
-        b.iter(|| black_box(s.run().summary.mean_load_error_m))
+        b.iter(|| black_box(s.run().unwrap().summary.mean_load_error_m))
     });
     g.finish();
 }

@@ -20,6 +20,18 @@ struct Cli {
 enum Cmd {
     /// List the built-in scenarios.
     List,
+    /// Write the MuJoCo model of a scenario's plant (`qsls.xml`) and a scene that includes it
+    /// (`scene.xml`), for `python -m mujoco.viewer --mjcf DIR/scene.xml`.
+    Mjcf {
+        /// Output folder.
+        #[arg(long, default_value = "out/mjcf")]
+        out: PathBuf,
+        /// Scenario whose plant parameters to use [default: hover, the paper's vehicle].
+        #[arg(long, default_value = "hover")]
+        scenario: String,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+    },
     /// Run one scenario (a built-in name or a JSON file) and write its time series and summary.
     Run {
         /// Built-in scenario name (see `qsls list`) or path to a scenario JSON file.
@@ -49,6 +61,41 @@ fn main() -> ExitCode {
             }
             ExitCode::SUCCESS
         }
+        Cmd::Mjcf {
+            out,
+            scenario: which,
+            sets,
+        } => {
+            let s = match scenario::load(&which, &sets) {
+                Ok(s) => s,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(BAD_INPUT);
+                }
+            };
+            let v = s.plant.vehicle();
+            let write = || -> std::io::Result<()> {
+                std::fs::create_dir_all(&out)?;
+                std::fs::write(
+                    out.join(mujoco_plant::mjcf::MODEL_FILE),
+                    mujoco_plant::mjcf::model_xml(&v, s.plant_dt_s),
+                )?;
+                std::fs::write(out.join("scene.xml"), mujoco_plant::mjcf::scene_xml())
+            };
+            match write() {
+                Ok(()) => {
+                    println!(
+                        "wrote {0}/qsls.xml and {0}/scene.xml (view: python -m mujoco.viewer --mjcf {0}/scene.xml)",
+                        out.display()
+                    );
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: cannot write to {}: {e}", out.display());
+                    ExitCode::FAILURE
+                }
+            }
+        }
         Cmd::Run {
             scenario: which,
             out,
@@ -65,7 +112,13 @@ fn main() -> ExitCode {
                     return ExitCode::from(BAD_INPUT);
                 }
             };
-            let run = s.run();
+            let run = match s.run() {
+                Ok(run) => run,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(BAD_INPUT);
+                }
+            };
             let dir = out.unwrap_or_else(|| PathBuf::from("out").join(&s.name));
             if let Err(e) = qsls::output::write_run(&dir, &run) {
                 eprintln!("error: cannot write to {}: {e}", dir.display());

@@ -4,12 +4,14 @@
 use crate::disturbance::{DisturbanceConfig, Disturbances};
 use crate::plant::Plant;
 use crate::plant::analytic::{InitialState, PaperPlant};
+use crate::plant::mujoco::MujocoFlight;
 use crate::runner::{ClosedLoop, RunConfig, RunLabels, RunOutput};
 use controller::math::exp_so3;
 use controller::trajectory::{ConstantSpeed, FigureEight, Hover, Line, Viviani};
 use controller::{
     Controller, Gains, LawOptions, ModelParams, Trajectory, UdeController, UdeParams,
 };
+use mujoco_plant::{Airframe, MujocoPlant, RateLoopParams, RigidState, VehicleParams};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
@@ -23,12 +25,15 @@ pub enum PlantKind {
     /// The paper's model of Sec. III (eqs 3-5).
     #[default]
     Analytic,
+    /// MuJoCo 3.17: rigid quadrotor, rotors with lag and limits, tendon cable, load.
+    Mujoco,
 }
 
 impl PlantKind {
     pub fn name(&self) -> &'static str {
         match self {
             PlantKind::Analytic => "analytic",
+            PlantKind::Mujoco => "mujoco",
         }
     }
 }
@@ -37,7 +42,7 @@ impl std::str::FromStr for PlantKind {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
         serde_json::from_value(Value::String(s.to_string()))
-            .map_err(|_| format!("unknown plant '{s}' (known: analytic)"))
+            .map_err(|_| format!("unknown plant '{s}' (known: analytic, mujoco)"))
     }
 }
 
@@ -46,7 +51,21 @@ impl std::str::FromStr for PlantKind {
 #[serde(deny_unknown_fields, default)]
 pub struct PlantConfig {
     pub kind: PlantKind,
+    /// Masses, cable length, gravity (all plants).
     pub model: ModelParams,
+    /// Inertia, rotors, motor lag, tether offset, cable stiffness (rigid plants).
+    pub airframe: Airframe,
+    /// The flight controller's body-rate loop (rigid plants).
+    pub rate_loop: RateLoopParams,
+}
+
+impl PlantConfig {
+    pub fn vehicle(&self) -> VehicleParams {
+        VehicleParams {
+            model: self.model,
+            airframe: self.airframe,
+        }
+    }
 }
 
 /// Which controller flies the scenario.
@@ -360,12 +379,34 @@ impl Scenario {
         }
     }
 
-    pub fn build_plant(&self) -> Box<dyn Plant> {
-        match self.plant.kind {
+    /// The initial state of a rigid plant: the paper's initial condition, rotors at hover thrust.
+    pub fn rigid_initial_state(&self) -> RigidState {
+        let i = self.initial.state();
+        let v = self.plant.vehicle();
+        RigidState::hanging(
+            i.load_position,
+            i.load_velocity,
+            i.cable_direction,
+            i.cable_rate,
+            i.attitude,
+            v.model.ell,
+            &Vector3::from(v.airframe.tether_offset),
+            v.hover_rotor_thrust(),
+        )
+    }
+
+    pub fn build_plant(&self) -> Result<Box<dyn Plant>, String> {
+        Ok(match self.plant.kind {
             PlantKind::Analytic => {
                 Box::new(PaperPlant::new(self.plant.model, &self.initial.state()))
             }
-        }
+            PlantKind::Mujoco => Box::new(MujocoFlight::new(MujocoPlant::new(
+                self.plant.vehicle(),
+                self.plant.rate_loop,
+                self.plant_dt_s,
+                &self.rigid_initial_state(),
+            )?)),
+        })
     }
 
     pub fn build_controller(&self) -> Box<dyn Controller> {
@@ -374,14 +415,14 @@ impl Scenario {
         }
     }
 
-    /// Run the scenario in memory.
-    pub fn run(&self) -> RunOutput {
-        let mut plant = self.build_plant();
+    /// Run the scenario in memory (an error if the plant cannot be built).
+    pub fn run(&self) -> Result<RunOutput, String> {
+        let mut plant = self.build_plant()?;
         let mut controller = self.build_controller();
         let trajectory = self.trajectory.build();
         let mut disturbances = Disturbances::new(&self.disturbance);
         let controller_name = controller.name().to_string();
-        ClosedLoop {
+        Ok(ClosedLoop {
             plant: plant.as_mut(),
             controller: controller.as_mut(),
             trajectory: trajectory.as_ref(),
@@ -395,6 +436,6 @@ impl Scenario {
                 controller: controller_name,
             },
         }
-        .run()
+        .run())
     }
 }

@@ -6,7 +6,10 @@ use qsls::scenario;
 
 fn run(name: &str, sets: &[&str]) -> (Summary, f64) {
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-    let out = scenario::load(name, &sets).expect("scenario loads").run();
+    let out = scenario::load(name, &sets)
+        .expect("scenario loads")
+        .run()
+        .expect("plant builds");
     let end_error = out.samples.last().unwrap().load_error;
     (out.summary, end_error)
 }

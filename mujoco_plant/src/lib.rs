@@ -16,4 +16,4 @@ pub mod vehicle;
 
 pub use plant::MujocoPlant;
 pub use state::{RigidState, StepReport};
-pub use vehicle::{FlightController, RateLoopParams, VehicleParams};
+pub use vehicle::{Airframe, FlightController, RateLoopParams, VehicleParams};

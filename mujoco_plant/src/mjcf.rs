@@ -16,8 +16,8 @@ fn v3(v: &Vector3<f64>) -> String {
 
 /// The model: quadrotor (free body, explicit inertial, four rotor sites and actuators, a tether
 /// site), load (free body, point-like), the cable (a spatial tendon limited to `ℓ`), and the
-/// cable tension sensor. No contacts (every geom has `contype = conaffinity = 0`).
-pub fn model_xml(v: &VehicleParams) -> String {
+/// cable tension sensor; physics step `timestep` [s]. No contacts (every geom has `contype = conaffinity = 0`).
+pub fn model_xml(v: &VehicleParams, timestep: f64) -> String {
     let m = &v.model;
     let mut x = String::new();
     let _ = writeln!(
@@ -29,7 +29,7 @@ pub fn model_xml(v: &VehicleParams) -> String {
     let _ = writeln!(
         x,
         r#"  <option timestep="{:?}" gravity="0 0 {:?}" integrator="RK4"/>"#,
-        v.timestep, -m.g
+        timestep, -m.g
     );
     let _ = writeln!(
         x,
@@ -37,7 +37,7 @@ pub fn model_xml(v: &VehicleParams) -> String {
     );
     x += "  <worldbody>\n";
     // quadrotor, starting hovering with the load hanging ℓ below the tether point
-    let tether_mj = flip(&Vector3::from(v.tether_offset));
+    let tether_mj = flip(&Vector3::from(v.airframe.tether_offset));
     let _ = writeln!(
         x,
         r#"    <body name="quad" pos="0 0 {:?}">"#,
@@ -47,9 +47,9 @@ pub fn model_xml(v: &VehicleParams) -> String {
     let _ = writeln!(
         x,
         r#"      <inertial pos="0 0 0" mass="{:?}" diaginertia="{:?} {:?} {:?}"/>"#,
-        m.m_q, v.inertia[0], v.inertia[1], v.inertia[2]
+        m.m_q, v.airframe.inertia[0], v.airframe.inertia[1], v.airframe.inertia[2]
     );
-    let arm = v.arm_length;
+    let arm = v.airframe.arm_length;
     let _ = writeln!(
         x,
         r#"      <geom name="body" type="box" size="{:?} {:?} 0.015" rgba="0.2 0.2 0.25 1"/>"#,
@@ -102,7 +102,7 @@ pub fn model_xml(v: &VehicleParams) -> String {
     </spatial>
   </tendon>"#,
         m.ell,
-        v.cable_time_constant()
+        v.cable_time_constant(timestep)
     );
     x += "  <actuator>\n";
     for (i, &(_, _, spin)) in ROTOR_LAYOUT.iter().enumerate() {
@@ -111,9 +111,9 @@ pub fn model_xml(v: &VehicleParams) -> String {
         let _ = writeln!(
             x,
             r#"    <general name="rotor{i}" site="rotor{i}" gear="0 0 1 0 0 {:?}" ctrlrange="0 {:?}" dyntype="filterexact" dynprm="{:?}" gaintype="fixed" gainprm="1" biastype="none"/>"#,
-            -spin * v.yaw_torque_coefficient,
-            v.max_rotor_thrust,
-            v.motor_time_constant
+            -spin * v.airframe.yaw_torque_coefficient,
+            v.airframe.max_rotor_thrust,
+            v.airframe.motor_time_constant
         );
     }
     x += "  </actuator>\n  <sensor>\n    <tendonlimitfrc name=\"cable_tension\" tendon=\"cable\"/>\n  </sensor>\n</mujoco>\n";

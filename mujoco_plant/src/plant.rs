@@ -33,14 +33,19 @@ fn id(model: &MjModel, kind: MjtObjBase, name: &str) -> Result<usize, String> {
 }
 
 impl MujocoPlant {
-    /// Build the model from `params` and place it in `initial` (paper frame).
+    /// Build the model from `params` with physics step `timestep` [s] and place it in
+    /// `initial` (paper frame).
     pub fn new(
         params: VehicleParams,
         rate_loop: RateLoopParams,
+        timestep: f64,
         initial: &RigidState,
     ) -> Result<Self, String> {
         params.validate()?;
-        let model = MjModel::from_xml_string(&model_xml(&params))
+        if !(timestep.is_finite() && timestep > 0.0) {
+            return Err(format!("MuJoCo timestep must be positive, got {timestep}"));
+        }
+        let model = MjModel::from_xml_string(&model_xml(&params, timestep))
             .map_err(|e| format!("MuJoCo rejected the generated model: {e}"))?;
         let quad_joint = id(&model, MjtObjBase::mjOBJ_JOINT, "quad_free")?;
         let load_joint = id(&model, MjtObjBase::mjOBJ_JOINT, "load_free")?;
@@ -111,7 +116,7 @@ impl MujocoPlant {
 
     fn is_slack(&self) -> bool {
         let s = self.state();
-        (s.tether(&Vector3::from(self.params.tether_offset)) - s.p_l).norm()
+        (s.tether(&Vector3::from(self.params.airframe.tether_offset)) - s.p_l).norm()
             < self.params.model.ell - 1e-6
     }
 
@@ -145,6 +150,11 @@ impl MujocoPlant {
 
     pub fn report(&self) -> StepReport {
         self.report
+    }
+
+    /// Physics step [s].
+    pub fn timestep(&self) -> f64 {
+        self.data.model_opt().timestep
     }
 
     /// Simulation time [s].

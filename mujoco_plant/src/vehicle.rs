@@ -8,13 +8,20 @@ use controller::math::e3;
 use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
 use serde::{Deserialize, Serialize};
 
-/// Physical parameters of the quadrotor, load and cable. Where the paper gives no value, the
-/// default is an assumption for a 210 g quadrotor and says so.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+/// Physical parameters of the quadrotor, load and cable: the paper's `model` and the airframe.
+#[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct VehicleParams {
     /// True masses, cable length and gravity. Default: the paper's (Sec. VI).
     pub model: ModelParams,
+    pub airframe: Airframe,
+}
+
+/// What the paper's point-mass model leaves out. Where the paper gives no value, the default is
+/// an assumption for a 210 g quadrotor and says so.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Airframe {
     /// Principal moments of inertia of the quadrotor `[J_xx, J_yy, J_zz]` [kg m²], body frame.
     /// Assumption (the paper gives none): `[2.4e-4, 2.4e-4, 4.4e-4]`, a 210 g quadrotor with
     /// 8 cm arms.
@@ -32,14 +39,11 @@ pub struct VehicleParams {
     /// Axial stiffness of the taut cable [N/m]; sets MuJoCo's `solreflimit` (see
     /// [`VehicleParams::cable_time_constant`]). Default 1e4.
     pub cable_stiffness: f64,
-    /// Physics step [s]. Default 1e-3.
-    pub timestep: f64,
 }
 
-impl Default for VehicleParams {
+impl Default for Airframe {
     fn default() -> Self {
-        VehicleParams {
-            model: ModelParams::default(),
+        Airframe {
             inertia: [2.4e-4, 2.4e-4, 4.4e-4],
             arm_length: 0.08,
             max_rotor_thrust: 1.5,
@@ -47,7 +51,6 @@ impl Default for VehicleParams {
             motor_time_constant: 0.02,
             tether_offset: [0.0; 3],
             cable_stiffness: 1e4,
-            timestep: 1e-3,
         }
     }
 }
@@ -65,38 +68,40 @@ impl VehicleParams {
     pub fn validate(&self) -> Result<(), String> {
         self.model.validate()?;
         let positive = [
-            ("inertia[0]", self.inertia[0]),
-            ("inertia[1]", self.inertia[1]),
-            ("inertia[2]", self.inertia[2]),
-            ("arm_length", self.arm_length),
-            ("max_rotor_thrust", self.max_rotor_thrust),
-            ("yaw_torque_coefficient", self.yaw_torque_coefficient),
-            ("motor_time_constant", self.motor_time_constant),
-            ("cable_stiffness", self.cable_stiffness),
-            ("timestep", self.timestep),
+            ("inertia[0]", self.airframe.inertia[0]),
+            ("inertia[1]", self.airframe.inertia[1]),
+            ("inertia[2]", self.airframe.inertia[2]),
+            ("arm_length", self.airframe.arm_length),
+            ("max_rotor_thrust", self.airframe.max_rotor_thrust),
+            (
+                "yaw_torque_coefficient",
+                self.airframe.yaw_torque_coefficient,
+            ),
+            ("motor_time_constant", self.airframe.motor_time_constant),
+            ("cable_stiffness", self.airframe.cable_stiffness),
         ];
         for (name, v) in positive {
             if !(v.is_finite() && v > 0.0) {
                 return Err(format!(
-                    "vehicle.{name} must be finite and positive, got {v}"
+                    "airframe.{name} must be finite and positive, got {v}"
                 ));
             }
         }
-        if self.tether_offset.iter().any(|x| !x.is_finite()) {
-            return Err("vehicle.tether_offset must be finite".into());
+        if self.airframe.tether_offset.iter().any(|x| !x.is_finite()) {
+            return Err("airframe.tether_offset must be finite".into());
         }
         Ok(())
     }
 
     /// `J` [kg m²], body frame.
     pub fn inertia_matrix(&self) -> Matrix3<f64> {
-        Matrix3::from_diagonal(&Vector3::from(self.inertia))
+        Matrix3::from_diagonal(&Vector3::from(self.airframe.inertia))
     }
 
     /// Rotor `i`'s position in the body frame [m].
     pub fn rotor_position(&self, i: usize) -> Vector3<f64> {
         let (x, y, _) = ROTOR_LAYOUT[i];
-        Vector3::new(x, y, 0.0) * (self.arm_length / 2f64.sqrt())
+        Vector3::new(x, y, 0.0) * (self.airframe.arm_length / 2f64.sqrt())
     }
 
     /// Allocation `[T, τ_x, τ_y, τ_z] = A f`: thrust `f_i` along body `-e3` at `r_i` gives the
@@ -105,8 +110,8 @@ impl VehicleParams {
         let mut a = Matrix4::zeros();
         for i in 0..4 {
             let r = self.rotor_position(i);
-            let torque =
-                r.cross(&(-e3())) + e3() * (ROTOR_LAYOUT[i].2 * self.yaw_torque_coefficient);
+            let torque = r.cross(&(-e3()))
+                + e3() * (ROTOR_LAYOUT[i].2 * self.airframe.yaw_torque_coefficient);
             a[(0, i)] = 1.0;
             a[(1, i)] = torque.x;
             a[(2, i)] = torque.y;
@@ -122,11 +127,13 @@ impl VehicleParams {
 
     /// The cable's constraint time constant for MuJoCo's `solreflimit` [s]: a taut cable of
     /// stiffness `k` between the two masses oscillates at `ω = √(k/μ)`, `μ = m_Q m_L/(m_Q+m_L)`,
-    /// so `timeconst = 1/ω`, but not below `2·timestep` (MuJoCo's own floor for stability).
-    pub fn cable_time_constant(&self) -> f64 {
+    /// so `timeconst = 1/ω`, but not below `2·timestep` [s] (MuJoCo's own floor for stability).
+    pub fn cable_time_constant(&self, timestep: f64) -> f64 {
         let ModelParams { m_q, m_l, .. } = self.model;
         let mu = m_q * m_l / (m_q + m_l);
-        (mu / self.cable_stiffness).sqrt().max(2.0 * self.timestep)
+        (mu / self.airframe.cable_stiffness)
+            .sqrt()
+            .max(2.0 * timestep)
     }
 }
 
@@ -175,7 +182,7 @@ impl FlightController {
                 .allocation()
                 .try_inverse()
                 .expect("the X layout's allocation is invertible"),
-            max: v.max_rotor_thrust,
+            max: v.airframe.max_rotor_thrust,
         }
     }
 

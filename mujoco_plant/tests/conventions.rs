@@ -4,6 +4,8 @@ use controller::math::{e3, exp_so3, yaw_of};
 use mujoco_plant::{MujocoPlant, RateLoopParams, RigidState, VehicleParams};
 use nalgebra::{Matrix3, Vector3};
 
+const DT: f64 = 1e-3;
+
 fn hover_state(v: &VehicleParams) -> RigidState {
     RigidState::hanging(
         Vector3::new(0.0, 0.0, -1.0),
@@ -12,13 +14,13 @@ fn hover_state(v: &VehicleParams) -> RigidState {
         Vector3::zeros(),
         Matrix3::identity(),
         v.model.ell,
-        &Vector3::from(v.tether_offset),
+        &Vector3::from(v.airframe.tether_offset),
         v.hover_rotor_thrust(),
     )
 }
 
 fn plant(v: &VehicleParams) -> MujocoPlant {
-    MujocoPlant::new(*v, RateLoopParams::default(), &hover_state(v)).expect("model builds")
+    MujocoPlant::new(*v, RateLoopParams::default(), DT, &hover_state(v)).expect("model builds")
 }
 
 fn hover_cmd(v: &VehicleParams) -> controller::Command {
@@ -139,7 +141,7 @@ fn free_joint_angular_velocity_is_body_frame() {
     };
     p.step(&cmd, &Vector3::zeros(), &Vector3::zeros());
     let r1 = p.state().attitude;
-    let dt = v.timestep;
+    let dt = DT;
     let rdot = (r1 - r0) / dt;
     let omega_body = r0.transpose() * rdot; // ≈ S(Ω)
     let measured = Vector3::new(omega_body[(2, 1)], omega_body[(0, 2)], omega_body[(1, 0)]);

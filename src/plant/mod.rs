@@ -1,8 +1,10 @@
 //! Plants: what the controller flies. One interface, several fidelities.
 //!
 //! - [`analytic::PaperPlant`]: the model of Sec. III, eqs (3)-(5) with `Ṙ = R S(ω_Q)`.
+//! - [`mujoco::MujocoFlight`]: MuJoCo 3.17: rigid quadrotor with rotors, a tendon cable, the load.
 
 pub mod analytic;
+pub mod mujoco;
 
 use controller::{Command, Measurement};
 use nalgebra::Vector3;
