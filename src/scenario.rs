@@ -5,6 +5,7 @@ use crate::disturbance::{DisturbanceConfig, Disturbances};
 use crate::plant::Plant;
 use crate::plant::analytic::{InitialState, PaperPlant};
 use crate::plant::mujoco::MujocoFlight;
+use crate::plant::rigid::RigidPlant;
 use crate::runner::{ClosedLoop, RunConfig, RunLabels, RunOutput};
 use controller::math::exp_so3;
 use controller::trajectory::{ConstantSpeed, FigureEight, Hover, Line, Viviani};
@@ -27,6 +28,8 @@ pub enum PlantKind {
     Analytic,
     /// MuJoCo 3.17: rigid quadrotor, rotors with lag and limits, tendon cable, load.
     Mujoco,
+    /// The same physics as `mujoco`, written independently in Rust (the cross-check).
+    Rigid,
 }
 
 impl PlantKind {
@@ -34,6 +37,7 @@ impl PlantKind {
         match self {
             PlantKind::Analytic => "analytic",
             PlantKind::Mujoco => "mujoco",
+            PlantKind::Rigid => "rigid",
         }
     }
 }
@@ -42,7 +46,7 @@ impl std::str::FromStr for PlantKind {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
         serde_json::from_value(Value::String(s.to_string()))
-            .map_err(|_| format!("unknown plant '{s}' (known: analytic, mujoco)"))
+            .map_err(|_| format!("unknown plant '{s}' (known: analytic, mujoco, rigid)"))
     }
 }
 
@@ -406,6 +410,12 @@ impl Scenario {
                 self.plant_dt_s,
                 &self.rigid_initial_state(),
             )?)),
+            PlantKind::Rigid => Box::new(RigidPlant::new(
+                self.plant.vehicle(),
+                self.plant.rate_loop,
+                self.plant_dt_s,
+                &self.rigid_initial_state(),
+            )?),
         })
     }
 

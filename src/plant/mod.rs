@@ -2,9 +2,11 @@
 //!
 //! - [`analytic::PaperPlant`]: the model of Sec. III, eqs (3)-(5) with `Ṙ = R S(ω_Q)`.
 //! - [`mujoco::MujocoFlight`]: MuJoCo 3.17: rigid quadrotor with rotors, a tendon cable, the load.
+//! - [`rigid::RigidPlant`]: the same physics as MuJoCo's, written independently (cross-check).
 
 pub mod analytic;
 pub mod mujoco;
+pub mod rigid;
 
 use controller::{Command, Measurement};
 use nalgebra::Vector3;
