@@ -105,7 +105,46 @@ fn small_swing_period_matches_theory_in_both_plants() {
 /// the rigid plant from the same state for 1 s.
 #[test]
 fn open_loop_replay_agrees_between_mujoco_and_the_rigid_plant() {
-    let v = VehicleParams::default();
+    replay(VehicleParams::default(), "centred tether");
+}
+
+/// With the tether 1 cm forward of and 2 cm below the centre of mass (Fig 1c) the cable torques
+/// the quadrotor, and without the outer loop the attitude is unstable (hover thrust alone spins it
+/// up to 0.5 rad/s in 0.1 s), so open-loop replay amplifies any difference between MuJoCo's soft
+/// cable and the ideal one. Closed loop, the two plants must agree.
+#[test]
+fn closed_loop_with_an_offset_tether_agrees_between_mujoco_and_rigid() {
+    let run = |plant: &str| {
+        let sets = [
+            format!("plant.kind=\"{plant}\""),
+            "plant.airframe.tether_offset=[0.01,0.0,0.02]".to_string(),
+            "trajectory.v_d=1.0".to_string(),
+        ];
+        scenario::load("sim-lissajous", &sets)
+            .unwrap()
+            .run()
+            .unwrap()
+    };
+    let (mj, rg) = (run("mujoco"), run("rigid"));
+    let worst = mj
+        .samples
+        .iter()
+        .zip(&rg.samples)
+        .map(|(a, b)| (a.p_l - b.p_l).norm())
+        .fold(0.0, f64::max);
+    let (em, er) = (mj.summary.mean_load_error_m, rg.summary.mean_load_error_m);
+    eprintln!(
+        "offset tether, sim-lissajous at 1 m/s: mean load error MuJoCo {:.4} mm, rigid {:.4} mm; load paths within {:.3} mm over 60 s",
+        em * 1e3,
+        er * 1e3,
+        worst * 1e3
+    );
+    assert!(!mj.summary.diverged && !rg.summary.diverged);
+    assert!((em - er).abs() <= 0.1 * er || (em - er).abs() <= 0.002);
+    assert!(worst < 5e-3, "load paths differ by {worst} m");
+}
+
+fn replay(v: VehicleParams, label: &str) {
     let traj = TrajectoryConfig::Lissajous {
         v_d: 1.0,
         offset: [0.0; 3],
@@ -151,7 +190,7 @@ fn open_loop_replay_agrees_between_mujoco_and_the_rigid_plant() {
         assert_eq!(rg.cable, Cable::Taut);
     }
     eprintln!(
-        "open-loop replay over 1 s: positions within {:.3} mm, attitude within {:.4} deg, tension within {:.2} %",
+        "open-loop replay over 1 s ({label}): positions within {:.3} mm, attitude within {:.4} deg, tension within {:.2} %",
         worst_pos * 1e3,
         worst_att.to_degrees(),
         worst_tension * 100.0
@@ -234,4 +273,36 @@ fn rigid_plant_accepts_the_plant_trait_step_size() {
     .unwrap();
     rg.step(&hover(&v), &ExternalForces::default(), 10.0 * DT);
     assert!((rg.time() - 0.01).abs() < 1e-12);
+}
+
+#[test]
+fn hover_push_and_yaw_conventions_hold_in_the_rigid_plant_too() {
+    let v = VehicleParams::default();
+    let s = hanging(&v, Vector3::new(0.0, 0.0, -1.0), Vector3::zeros(), -e3());
+    let mut rg = RigidPlant::new(v, RateLoopParams::default(), DT, &s).unwrap();
+    for _ in 0..2000 {
+        rg.physics_step(&hover(&v), &ExternalForces::default(), DT);
+    }
+    assert!(
+        (rg.state.p_q - s.p_q).norm() < 1e-9 && (rg.state.p_l - s.p_l).norm() < 1e-9,
+        "hover drifted"
+    );
+    let mut push = RigidPlant::new(v, RateLoopParams::default(), DT, &s).unwrap();
+    let f = ExternalForces {
+        load: Vector3::new(0.05, 0.0, 0.0),
+        quad: Vector3::new(0.2, 0.0, 0.0),
+    };
+    for _ in 0..200 {
+        push.physics_step(&hover(&v), &f, DT);
+    }
+    assert!(push.state.p_l.x > 1e-3 && push.state.p_q.x > 1e-3);
+    let mut yaw = RigidPlant::new(v, RateLoopParams::default(), DT, &s).unwrap();
+    let cmd = Command {
+        thrust: 4.0 * v.hover_rotor_thrust(),
+        body_rates: Vector3::new(0.0, 0.0, 0.5),
+    };
+    for _ in 0..1000 {
+        yaw.physics_step(&cmd, &ExternalForces::default(), DT);
+    }
+    assert!(controller::math::yaw_of(&yaw.state.attitude) > 0.2);
 }

@@ -128,7 +128,9 @@ impl MujocoPlant {
         load_force: &Vector3<f64>,
         quad_force: &Vector3<f64>,
     ) {
-        let rates = self.state().body_rates;
+        let vq = self.quad_qvel;
+        let qvel = self.data.qvel();
+        let rates = flip(&Vector3::new(qvel[vq + 3], qvel[vq + 4], qvel[vq + 5]));
         let rotors = self
             .flight
             .rotor_command(command.thrust, &command.body_rates, &rates);
@@ -150,6 +152,11 @@ impl MujocoPlant {
 
     pub fn report(&self) -> StepReport {
         self.report
+    }
+
+    /// MuJoCo's data, for whatever this interface does not cover (and benchmarks).
+    pub fn data_mut(&mut self) -> &mut MjData<Box<MjModel>> {
+        &mut self.data
     }
 
     /// Physics step [s].
