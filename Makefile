@@ -24,10 +24,11 @@ $(VENV)/.installed: requirements.txt
 	touch $@
 
 # MuJoCo 3.17.0's library from the mujoco wheel, where .cargo/config.toml points mujoco-rs.
-MUJOCO_LIB := .mujoco/lib/libmujoco.so
+MUJOCO_DIR := .mujoco/lib-installed-by-make-setup
+MUJOCO_LIB := $(MUJOCO_DIR)/libmujoco.so
 $(MUJOCO_LIB): $(VENV)/.installed
-	mkdir -p .mujoco/lib
-	cp "$$($(PY) -c 'import mujoco, os; print(os.path.dirname(mujoco.__file__))')/libmujoco.so.3.17.0" .mujoco/lib/
+	mkdir -p $(MUJOCO_DIR)
+	cp "$$($(PY) -c 'import mujoco, os; print(os.path.dirname(mujoco.__file__))')/libmujoco.so.3.17.0" $(MUJOCO_DIR)/
 	ln -sf libmujoco.so.3.17.0 $(MUJOCO_LIB)
 
 setup: $(VENV)/.installed $(MUJOCO_LIB)
