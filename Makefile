@@ -45,6 +45,8 @@ demo: build
 	@$(QSLS) run sim-lissajous --set trajectory.v_d=1.0 --out $(OUT)/sim-lissajous-v1.0
 	@$(QSLS) run sim-lissajous --set controller.gains.k_l=0 --set controller.gains.k_c=0 --out $(OUT)/sim-lissajous-no-ude
 	@$(QSLS) run sim-line --set controller.gains.k_l=0 --set controller.gains.k_c=0 --out $(OUT)/sim-line-no-ude
+	@$(QSLS) run sim-lissajous --plant mujoco --out $(OUT)/sim-lissajous-mujoco
+	@$(QSLS) run sim-lissajous --plant rigid --out $(OUT)/sim-lissajous-rigid
 
 # The controller as an FMI 2.0 Co-Simulation FMU; also refreshes the committed modelDescription.xml.
 fmu: build
