@@ -37,20 +37,10 @@ test: fmu
 	$(CARGO) test --workspace --release
 	$(PY) -m pytest -q tests/python
 
-# The paper's simulation scenarios (Sec. VI), with and without the UDEs.
-demo: build
-	@mkdir -p $(OUT)
-	@for s in sim-lissajous sim-lissajous-nodist sim-line sim-line-nodist hover; do \
-	  $(QSLS) run $$s --out $(OUT)/$$s || exit 1; done
-	@$(QSLS) run sim-lissajous --set trajectory.v_d=1.0 --out $(OUT)/sim-lissajous-v1.0
-	@$(QSLS) run sim-lissajous --set controller.gains.k_l=0 --set controller.gains.k_c=0 --out $(OUT)/sim-lissajous-no-ude
-	@$(QSLS) run sim-line --set controller.gains.k_l=0 --set controller.gains.k_c=0 --out $(OUT)/sim-line-no-ude
-	@$(QSLS) run sim-lissajous --plant mujoco --out $(OUT)/sim-lissajous-mujoco
-	@$(QSLS) run sim-lissajous --plant rigid --out $(OUT)/sim-lissajous-rigid
-
-# The controller as an FMI 2.0 Co-Simulation FMU; also refreshes the committed modelDescription.xml.
-fmu: build
-	target/release/package-fmu target/release/libqsls_fmu.so $(FMU) modelDescription.xml
+# The main job: the FMU, then the paper's simulation and experiment scenarios, checked against
+# the paper, cross-checked on two plants, plotted; prints the table, writes out/validation/report.md.
+demo: fmu
+	$(QSLS) validate --out $(OUT)/validation
 
 bench:
 	$(CARGO) bench --bench core

@@ -31,6 +31,15 @@ pub struct Impulse {
     pub impulse_ns: [f64; 3],
 }
 
+/// A steady wind from `from_s` to `to_s` [s] with velocity `velocity_m_s` [m/s] (paper frame).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WindPhase {
+    pub from_s: f64,
+    pub to_s: f64,
+    pub velocity_m_s: [f64; 3],
+}
+
 /// Disturbances of a scenario. Defaults: the paper's Brownian model, seed 1, nothing else.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -54,6 +63,12 @@ pub struct DisturbanceConfig {
     /// A constant force on the quadrotor [N], inertial frame.
     pub constant_quad_n: [f64; 3],
     pub impulses: Vec<Impulse>,
+    /// Wind phases; each body feels the drag `k |w - v| (w - v)`.
+    pub wind: Vec<WindPhase>,
+    /// Drag constant `k = ½ ρ C_d A` of the load [kg/m]. Default 3.8e-4 (a 2 cm sphere).
+    pub drag_load_kg_m: f64,
+    /// Drag constant of the quadrotor [kg/m]. Default 1.2e-2 (about 0.02 m², C_d = 1).
+    pub drag_quad_kg_m: f64,
 }
 
 impl Default for DisturbanceConfig {
@@ -69,6 +84,9 @@ impl Default for DisturbanceConfig {
             constant_load_n: [0.0; 3],
             constant_quad_n: [0.0; 3],
             impulses: Vec::new(),
+            wind: Vec::new(),
+            drag_load_kg_m: 3.8e-4,
+            drag_quad_kg_m: 1.2e-2,
         }
     }
 }
@@ -104,6 +122,22 @@ impl DisturbanceConfig {
                 "disturbance.rate must be non-negative, got {:?}",
                 self.rate
             ));
+        }
+        for (i, w) in self.wind.iter().enumerate() {
+            if !(w.from_s.is_finite()
+                && w.to_s.is_finite()
+                && w.from_s <= w.to_s
+                && w.velocity_m_s.iter().all(|x| x.is_finite()))
+            {
+                return Err(format!(
+                    "disturbance.wind[{i}] must be finite with from_s <= to_s"
+                ));
+            }
+        }
+        if !(self.drag_load_kg_m >= 0.0 && self.drag_quad_kg_m >= 0.0) {
+            return Err(
+                "disturbance.drag_load_kg_m and drag_quad_kg_m must be non-negative".into(),
+            );
         }
         for (i, imp) in self.impulses.iter().enumerate() {
             if !imp.t_s.is_finite() || imp.impulse_ns.iter().any(|x| !x.is_finite()) {
@@ -186,7 +220,38 @@ impl Disturbances {
         )
     }
 
-    /// All external forces to hold over the plant step `[t, t + dt)` [N].
+    /// The wind velocity at `t` [m/s] (zero outside every phase).
+    pub fn wind_at(&self, t: f64) -> Vector3<f64> {
+        self.cfg
+            .wind
+            .iter()
+            .filter(|w| t >= w.from_s && t < w.to_s)
+            .map(|w| Vector3::from(w.velocity_m_s))
+            .sum()
+    }
+
+    /// Drag forces on (load, quadrotor) at `t` for their velocities [N].
+    pub fn drag(
+        &self,
+        t: f64,
+        v_load: &Vector3<f64>,
+        v_quad: &Vector3<f64>,
+    ) -> (Vector3<f64>, Vector3<f64>) {
+        let w = self.wind_at(t);
+        let f = |k: f64, v: &Vector3<f64>| {
+            let rel = w - v;
+            rel * (k * rel.norm())
+        };
+        if w == Vector3::zeros() {
+            return (Vector3::zeros(), Vector3::zeros());
+        }
+        (
+            f(self.cfg.drag_load_kg_m, v_load),
+            f(self.cfg.drag_quad_kg_m, v_quad),
+        )
+    }
+
+    /// All external forces to hold over the plant step `[t, t + dt)` [N], except wind drag.
     pub fn forces(&mut self, t: f64, dt: f64) -> ExternalForces {
         let (mut load, mut quad) = self.brownian_at(t);
         load += Vector3::from(self.cfg.constant_load_n);

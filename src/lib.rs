@@ -6,11 +6,16 @@
 //! - [`runner`]: the closed loop and its metrics.
 //! - [`scenario`]: scenarios as data, `--set` overrides.
 //! - [`output`]: CSV and JSON files of a run.
+//! - [`sensing`]: what the controller sees: the true state or the motion-capture loop.
+//! - [`plot`]: PNG plots of a run; [`validate`]: the paper's scenarios, checked, with a report.
 //!
 //! The control law itself lives in the `controller` crate.
 
 pub mod disturbance;
 pub mod output;
 pub mod plant;
+pub mod plot;
 pub mod runner;
 pub mod scenario;
+pub mod sensing;
+pub mod validate;

@@ -20,6 +20,18 @@ struct Cli {
 enum Cmd {
     /// List the built-in scenarios.
     List,
+    /// Run the paper's sim-* and exp-* scenarios, check them against the paper, cross-check the
+    /// MuJoCo runs on the rigid plant, plot them, and write DIR/report.md. Exit code 0 only if
+    /// every scenario ran without divergence.
+    Validate {
+        #[arg(long, default_value = "out/validation")]
+        out: PathBuf,
+        /// Fly every scenario on this plant instead of its own.
+        #[arg(long)]
+        plant: Option<PlantKind>,
+    },
+    /// Re-plot a run from DIR/timeseries.csv (and DIR/summary.json for the window).
+    Plot { dir: PathBuf },
     /// Write the MuJoCo model of a scenario's plant (`qsls.xml`) and a scene that includes it
     /// (`scene.xml`), for `python -m mujoco.viewer --mjcf DIR/scene.xml`.
     Mjcf {
@@ -60,6 +72,49 @@ fn main() -> ExitCode {
                 println!("{name:24} {}", s.description);
             }
             ExitCode::SUCCESS
+        }
+        Cmd::Validate { out, plant } => match qsls::validate::validate(&out, plant, true) {
+            Ok(report) => {
+                print!("{}", qsls::validate::table(&report));
+                println!("report: {}", out.join("report.md").display());
+                if report.all_ran() {
+                    ExitCode::SUCCESS
+                } else {
+                    ExitCode::FAILURE
+                }
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::FAILURE
+            }
+        },
+        Cmd::Plot { dir } => {
+            let summary: Option<serde_json::Value> =
+                std::fs::read_to_string(dir.join("summary.json"))
+                    .ok()
+                    .and_then(|t| serde_json::from_str(&t).ok());
+            let window = summary
+                .as_ref()
+                .and_then(|s| Some([s["window_s"][0].as_f64()?, s["window_s"][1].as_f64()?]))
+                .unwrap_or([0.0, f64::INFINITY]);
+            let title = summary
+                .as_ref()
+                .and_then(|s| s["scenario"].as_str().map(str::to_string))
+                .unwrap_or_else(|| dir.display().to_string());
+            let result = qsls::plot::Table::read_csv(&dir.join("timeseries.csv"))
+                .and_then(|t| qsls::plot::plot_run(&t, window, &title, &dir));
+            match result {
+                Ok(files) => {
+                    for f in files {
+                        println!("wrote {}", f.display());
+                    }
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(BAD_INPUT)
+                }
+            }
         }
         Cmd::Mjcf {
             out,

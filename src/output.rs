@@ -51,6 +51,8 @@ pub fn columns() -> Vec<Column> {
     c.extend(vec3_columns!("e_r", "1", s => s.diagnostics.e_r));
     c.extend(vec3_columns!("d_load", "n", s => s.forces.load));
     c.extend(vec3_columns!("d_quad", "n", s => s.forces.quad));
+    c.extend(vec3_columns!("delta_l_external", "m_s2", s => s.delta_l_external));
+    c.extend(vec3_columns!("delta_c_external", "rad_s2", s => s.delta_c_external));
     c.push(("tension_n", |s| s.tension));
     c.push(("feasibility_p", |s| s.feasibility_p));
     c

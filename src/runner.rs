@@ -4,6 +4,7 @@
 
 use crate::disturbance::Disturbances;
 use crate::plant::{ExternalForces, Plant};
+use crate::sensing::Sensor;
 use controller::trajectory::feasibility_p;
 use controller::{Command, Controller, Diagnostics, ModelParams, Trajectory};
 use nalgebra::Vector3;
@@ -33,13 +34,13 @@ pub struct Sample {
     /// Reference `p_d` [m] and `ṗ_d` [m/s].
     pub p_d: Vector3<f64>,
     pub v_d: Vector3<f64>,
-    /// Load and quadrotor positions [m] and load velocity [m/s].
+    /// True load and quadrotor positions [m] and load velocity [m/s].
     pub p_l: Vector3<f64>,
     pub p_q: Vector3<f64>,
     pub v_l: Vector3<f64>,
     /// Desired quadrotor position `p_d + ℓ n_d` [m] (ℓ as the controller believes it).
     pub p_q_desired: Vector3<f64>,
-    /// `‖e_p‖` [m] and `‖p_Q - p_Qd‖` [m].
+    /// True `‖p_L - p_d‖` [m] and `‖p_Q - p_Qd‖` [m] (what the controller saw is in `diagnostics`).
     pub load_error: f64,
     pub quad_error: f64,
     /// Cable angle from vertical `θ = arccos(-nᵀe3)` [deg] and cable rate `‖ω‖` [deg/s].
@@ -53,6 +54,26 @@ pub struct Sample {
     pub diagnostics: Diagnostics,
     /// External forces applied at this step [N].
     pub forces: ExternalForces,
+    /// The part of the lumped disturbances that the external forces make, from the formulas
+    /// below (8) with the true masses and cable direction: `Δ_Lx ⊃ d_L/m_L - m_Q n nᵀd_L/
+    /// (m_L (m_Q + m_L)) + n nᵀd_Q/(m_Q + m_L)` [m/s²], and `Δ_C = S(n)Δ_Cx ⊃ Π(n)(d_L/(m_L ℓ) -
+    /// d_Q/(m_Q ℓ))` [rad/s²]. What the UDE estimates, in steady state, in those directions.
+    pub delta_l_external: Vector3<f64>,
+    pub delta_c_external: Vector3<f64>,
+}
+
+/// The external-force parts of the lumped disturbances (below (8)), for the true model.
+pub fn external_lumped(
+    f: &ExternalForces,
+    n: &Vector3<f64>,
+    m: &ModelParams,
+) -> (Vector3<f64>, Vector3<f64>) {
+    let nn = |d: &Vector3<f64>| n * n.dot(d);
+    let dl = f.load / m.m_l - nn(&f.load) * (m.m_q / (m.m_l * (m.m_q + m.m_l)))
+        + nn(&f.quad) / (m.m_q + m.m_l);
+    let perp = |d: &Vector3<f64>| d - nn(d);
+    let dc = perp(&f.load) / (m.m_l * m.ell) - perp(&f.quad) / (m.m_q * m.ell);
+    (dl, dc)
 }
 
 /// What `summary.json` holds.
@@ -106,6 +127,8 @@ pub struct ClosedLoop<'a> {
     pub controller: &'a mut dyn Controller,
     pub trajectory: &'a dyn Trajectory,
     pub disturbances: &'a mut Disturbances,
+    /// What the controller sees of the plant (true state, or motion capture).
+    pub sensor: &'a mut Sensor,
     /// True parameters (for `P(t)`).
     pub true_model: ModelParams,
     /// Cable length the controller believes (for `p_Qd = p_d + ℓ n_d`).
@@ -131,7 +154,8 @@ impl ClosedLoop<'_> {
                 break;
             }
             let reference = self.trajectory.sample(t);
-            let out = match self.controller.update(t, &m, &reference) {
+            let seen = self.sensor.measure(t, &m);
+            let out = match self.controller.update(t, &seen, &reference) {
                 Ok(out) => out,
                 Err(e) => {
                     diverged = Some((t, format!("controller: {e}")));
@@ -148,7 +172,7 @@ impl ClosedLoop<'_> {
                 p_q: m.quad_position,
                 v_l: m.load_velocity,
                 p_q_desired,
-                load_error: d.e_p.norm(),
+                load_error: (m.load_position - reference.p[0]).norm(),
                 quad_error: (m.quad_position - p_q_desired).norm(),
                 cable_angle_deg: (-d.n.z).clamp(-1.0, 1.0).acos().to_degrees(),
                 cable_rate_deg_s: d.omega.norm().to_degrees(),
@@ -157,6 +181,8 @@ impl ClosedLoop<'_> {
                 command: out.command,
                 diagnostics: *d,
                 forces: ExternalForces::default(),
+                delta_l_external: Vector3::zeros(),
+                delta_c_external: Vector3::zeros(),
             };
             if sample.load_error > cfg.divergence_bound_m {
                 diverged = Some((
@@ -169,9 +195,18 @@ impl ClosedLoop<'_> {
             if i < n_steps {
                 for k in 0..substeps {
                     let ts = t + k as f64 * cfg.plant_dt_s;
-                    let forces = self.disturbances.forces(ts, cfg.plant_dt_s);
+                    let mut forces = self.disturbances.forces(ts, cfg.plant_dt_s);
+                    let now = self.plant.measurement();
+                    let (drag_l, drag_q) =
+                        self.disturbances
+                            .drag(ts, &now.load_velocity, &now.quad_velocity);
+                    forces.load += drag_l;
+                    forces.quad += drag_q;
                     if k == 0 {
                         sample.forces = forces;
+                        let n = (now.quad_position - now.load_position).normalize();
+                        (sample.delta_l_external, sample.delta_c_external) =
+                            external_lumped(&forces, &n, &self.true_model);
                     }
                     self.plant.step(&out.command, &forces, cfg.plant_dt_s);
                     sample.tension = sample.tension.min(self.plant.tension());

@@ -7,6 +7,7 @@ use crate::plant::analytic::{InitialState, PaperPlant};
 use crate::plant::mujoco::MujocoFlight;
 use crate::plant::rigid::RigidPlant;
 use crate::runner::{ClosedLoop, RunConfig, RunLabels, RunOutput};
+use crate::sensing::{SensingConfig, Sensor};
 use controller::math::exp_so3;
 use controller::trajectory::{ConstantSpeed, FigureEight, Hover, Line, Viviani};
 use controller::{
@@ -204,6 +205,23 @@ pub struct Scenario {
     pub initial: InitialConfig,
     #[serde(default)]
     pub disturbance: DisturbanceConfig,
+    /// The measurement model (motion capture in the experiments).
+    #[serde(default)]
+    pub sensing: SensingConfig,
+    /// What the paper reports for this scenario, for the validation report.
+    #[serde(default)]
+    pub paper: Option<PaperResult>,
+}
+
+/// A number the paper reports, and which summary metric it compares with.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PaperResult {
+    /// The figure or section.
+    pub source: String,
+    /// A `summary.json` field, e.g. `mean_load_error_m`.
+    pub metric: String,
+    pub value: f64,
 }
 
 /// The names of the built-in scenarios.
@@ -333,6 +351,7 @@ impl Scenario {
             .validate()
             .map_err(|e| format!("controller.gains: {e}"))?;
         self.disturbance.validate()?;
+        self.sensing.validate()?;
         let finite3 = |v: &[f64; 3]| v.iter().all(|x| x.is_finite());
         let traj_ok = match &self.trajectory {
             TrajectoryConfig::Hover { position } => finite3(position),
@@ -431,12 +450,14 @@ impl Scenario {
         let mut controller = self.build_controller();
         let trajectory = self.trajectory.build();
         let mut disturbances = Disturbances::new(&self.disturbance);
+        let mut sensor = Sensor::new(&self.sensing);
         let controller_name = controller.name().to_string();
         Ok(ClosedLoop {
             plant: plant.as_mut(),
             controller: controller.as_mut(),
             trajectory: trajectory.as_ref(),
             disturbances: &mut disturbances,
+            sensor: &mut sensor,
             true_model: self.plant.model,
             believed_ell: self.controller.model.ell,
             config: self.run_config(),

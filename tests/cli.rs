@@ -94,3 +94,30 @@ fn list_names_the_builtin_scenarios() {
         assert!(text.contains(name), "{text}");
     }
 }
+
+#[test]
+fn plot_replots_a_saved_run() {
+    let dir = std::env::temp_dir().join(format!("qsls-plot-{}", std::process::id()));
+    let out = qsls(&[
+        "run",
+        "hover",
+        "--out",
+        dir.to_str().unwrap(),
+        "--set",
+        "duration_s=2",
+        "--set",
+        "window_s=[1,2]",
+    ]);
+    assert!(out.status.success());
+    let out = qsls(&["plot", dir.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for p in ["error", "cable", "estimates", "commands", "path"] {
+        assert!(dir.join(format!("{p}.png")).exists());
+    }
+    let out = qsls(&["plot", "/no/such/run"]);
+    assert_eq!(out.status.code(), Some(2));
+}

@@ -1,0 +1,378 @@
+//! Plots of a run, mirroring the paper's figures, drawn from the columns of `timeseries.csv`
+//! (so `qsls plot DIR` re-plots a saved run exactly as `qsls validate` plots a fresh one).
+
+use crate::output::columns;
+use crate::runner::Sample;
+use plotters::prelude::*;
+use std::path::{Path, PathBuf};
+
+/// A run's time series: column name (with unit) to values.
+#[derive(Clone, Debug, Default)]
+pub struct Table {
+    pub names: Vec<String>,
+    pub cols: Vec<Vec<f64>>,
+}
+
+impl Table {
+    pub fn from_samples(samples: &[Sample]) -> Self {
+        let cols = columns();
+        Table {
+            names: cols.iter().map(|c| c.0.to_string()).collect(),
+            cols: cols
+                .iter()
+                .map(|(_, f)| samples.iter().map(f).collect())
+                .collect(),
+        }
+    }
+
+    pub fn read_csv(path: &Path) -> Result<Self, String> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        let mut lines = text.lines();
+        let names: Vec<String> = lines
+            .next()
+            .ok_or(format!("{} is empty", path.display()))?
+            .split(',')
+            .map(str::to_string)
+            .collect();
+        let mut cols = vec![Vec::new(); names.len()];
+        for (i, line) in lines.enumerate() {
+            for (j, v) in line.split(',').enumerate() {
+                let x = v.parse::<f64>().map_err(|_| {
+                    format!("{} line {}: '{v}' is not a number", path.display(), i + 2)
+                })?;
+                cols.get_mut(j)
+                    .ok_or(format!(
+                        "{} line {}: too many fields",
+                        path.display(),
+                        i + 2
+                    ))?
+                    .push(x);
+            }
+        }
+        Ok(Table { names, cols })
+    }
+
+    pub fn col(&self, name: &str) -> Result<&[f64], String> {
+        self.names
+            .iter()
+            .position(|n| n == name)
+            .map(|i| self.cols[i].as_slice())
+            .ok_or(format!("no column {name}"))
+    }
+}
+
+type Series<'a> = (String, Vec<f64>, Option<f64>);
+
+/// Indices to draw: at most ~4000 points.
+fn every(n: usize) -> usize {
+    (n / 4000).max(1)
+}
+
+fn err(e: impl std::fmt::Display) -> String {
+    e.to_string()
+}
+
+/// Stacked panels of time series: `(panel title, y label, series)`; a series may carry a
+/// constant to draw dashed (e.g. a mean).
+fn time_panels(
+    path: &Path,
+    title: &str,
+    t: &[f64],
+    panels: &[(&str, &str, Vec<Series>)],
+) -> Result<(), String> {
+    let root = BitMapBackend::new(path, (1100, 330 * panels.len() as u32)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let root = root.titled(title, ("sans-serif", 24)).map_err(err)?;
+    let areas = root.split_evenly((panels.len(), 1));
+    let (t0, t1) = (t[0], *t.last().unwrap());
+    let step = every(t.len());
+    for (area, (name, ylabel, series)) in areas.iter().zip(panels) {
+        let mut lo = f64::INFINITY;
+        let mut hi = f64::NEG_INFINITY;
+        for (_, ys, c) in series {
+            for y in ys.iter().chain(c.iter()).filter(|y| y.is_finite()) {
+                lo = lo.min(*y);
+                hi = hi.max(*y);
+            }
+        }
+        if !(lo < hi) {
+            (lo, hi) = (lo - 1.0, hi + 1.0);
+        }
+        let pad = 0.05 * (hi - lo);
+        let mut chart = ChartBuilder::on(area)
+            .caption(*name, ("sans-serif", 18))
+            .margin(8)
+            .x_label_area_size(36)
+            .y_label_area_size(70)
+            .build_cartesian_2d(t0..t1, (lo - pad)..(hi + pad))
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc("time [s]")
+            .y_desc(*ylabel)
+            .draw()
+            .map_err(err)?;
+        for (i, (label, ys, constant)) in series.iter().enumerate() {
+            let color = Palette99::pick(i).to_rgba();
+            let pts: Vec<(f64, f64)> = t
+                .iter()
+                .zip(ys)
+                .step_by(step)
+                .map(|(a, b)| (*a, *b))
+                .filter(|p| p.1.is_finite())
+                .collect();
+            chart
+                .draw_series(LineSeries::new(pts, color.stroke_width(2)))
+                .map_err(err)?
+                .label(label.as_str())
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                });
+            if let Some(c) = constant {
+                chart
+                    .draw_series(DashedLineSeries::new(
+                        vec![(t0, *c), (t1, *c)],
+                        8,
+                        5,
+                        color.stroke_width(1),
+                    ))
+                    .map_err(err)?;
+            }
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+            .map_err(err)?;
+    }
+    root.present().map_err(err)
+}
+
+/// Reference against actual load path: a top view (x, y) and a side view (x, height = -z).
+fn path_plot(path: &Path, title: &str, t: &Table) -> Result<(), String> {
+    let root = BitMapBackend::new(path, (1100, 520)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let root = root.titled(title, ("sans-serif", 24)).map_err(err)?;
+    let (left, right) = root.split_horizontally(550);
+    let views = [
+        (&left, "top view", "y", false),
+        (&right, "side view", "height -z", true),
+    ];
+    for (area, name, ylabel, side) in views {
+        let get = |base: &str| -> Result<Vec<(f64, f64)>, String> {
+            let x = t.col(&format!("{base}_x_m"))?;
+            let y = if side {
+                t.col(&format!("{base}_z_m"))?
+                    .iter()
+                    .map(|z| -z)
+                    .collect::<Vec<_>>()
+            } else {
+                t.col(&format!("{base}_y_m"))?.to_vec()
+            };
+            Ok(x.iter()
+                .zip(y)
+                .step_by(every(x.len()))
+                .map(|(a, b)| (*a, b))
+                .collect())
+        };
+        let (reference, actual) = (get("p_d")?, get("p_load")?);
+        let all = reference.iter().chain(&actual);
+        let (mut x0, mut x1, mut y0, mut y1) = (
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        );
+        for p in all {
+            x0 = x0.min(p.0);
+            x1 = x1.max(p.0);
+            y0 = y0.min(p.1);
+            y1 = y1.max(p.1);
+        }
+        let span = (x1 - x0).max(y1 - y0).max(0.1) * 0.55;
+        let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
+        let mut chart = ChartBuilder::on(area)
+            .caption(name, ("sans-serif", 18))
+            .margin(10)
+            .x_label_area_size(36)
+            .y_label_area_size(60)
+            .build_cartesian_2d((cx - span)..(cx + span), (cy - span)..(cy + span))
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc("x [m]")
+            .y_desc(format!("{ylabel} [m]"))
+            .draw()
+            .map_err(err)?;
+        for (i, (label, pts)) in [("reference p_d", reference), ("load p_L", actual)]
+            .into_iter()
+            .enumerate()
+        {
+            let color = Palette99::pick(i).to_rgba();
+            chart
+                .draw_series(LineSeries::new(pts, color.stroke_width(2)))
+                .map_err(err)?
+                .label(label)
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                });
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()
+            .map_err(err)?;
+    }
+    root.present().map_err(err)
+}
+
+fn xyz(t: &Table, base: &str, unit: &str, label: &str) -> Result<Vec<Series<'static>>, String> {
+    ["x", "y", "z"]
+        .iter()
+        .map(|c| {
+            Ok((
+                format!("{label} {c}"),
+                t.col(&format!("{base}_{c}_{unit}"))?.to_vec(),
+                None,
+            ))
+        })
+        .collect()
+}
+
+/// All plots of a run into `dir`; returns the files written.
+pub fn plot_run(
+    t: &Table,
+    window: [f64; 2],
+    title: &str,
+    dir: &Path,
+) -> Result<Vec<PathBuf>, String> {
+    std::fs::create_dir_all(dir).map_err(err)?;
+    let time = t.col("t_s")?;
+    let err_load = t.col("load_error_m")?;
+    let in_window: Vec<f64> = time
+        .iter()
+        .zip(err_load)
+        .filter(|(s, _)| **s >= window[0] && **s <= window[1])
+        .map(|(_, e)| *e)
+        .collect();
+    let mean = in_window.iter().sum::<f64>() / in_window.len().max(1) as f64;
+    let mut files = Vec::new();
+    let f = dir.join("error.png");
+    time_panels(
+        &f,
+        &format!("{title}: tracking error"),
+        time,
+        &[
+            (
+                "load position error",
+                "|p_L - p_d| [m]",
+                vec![(
+                    format!(
+                        "|e_p|, mean over [{}, {}] s = {:.4} m",
+                        window[0], window[1], mean
+                    ),
+                    err_load.to_vec(),
+                    Some(mean),
+                )],
+            ),
+            (
+                "quadrotor position error",
+                "|p_Q - p_Qd| [m]",
+                vec![(
+                    "|p_Q - (p_d + l n_d)|".into(),
+                    t.col("quad_error_m")?.to_vec(),
+                    None,
+                )],
+            ),
+        ],
+    )?;
+    files.push(f);
+    let f = dir.join("cable.png");
+    time_panels(
+        &f,
+        &format!("{title}: cable"),
+        time,
+        &[
+            (
+                "cable angle from vertical",
+                "theta [deg]",
+                vec![(
+                    "theta = arccos(-n'e3)".into(),
+                    t.col("cable_angle_deg")?.to_vec(),
+                    None,
+                )],
+            ),
+            (
+                "cable angular velocity",
+                "|omega| [deg/s]",
+                vec![("|omega|".into(), t.col("cable_rate_deg_s")?.to_vec(), None)],
+            ),
+            (
+                "cable tension",
+                "T_L [N]",
+                vec![("tension".into(), t.col("tension_n")?.to_vec(), None)],
+            ),
+        ],
+    )?;
+    files.push(f);
+    let f = dir.join("estimates.png");
+    let mut load = xyz(t, "delta_l_hat", "m_s2", "Delta_L-hat")?;
+    load.extend(xyz(
+        t,
+        "delta_l_external",
+        "m_s2",
+        "external-force part of Delta_L",
+    )?);
+    let mut cable = xyz(t, "delta_c_hat", "rad_s2", "Delta_C-hat")?;
+    cable.extend(xyz(
+        t,
+        "delta_c_external",
+        "rad_s2",
+        "external-force part of Delta_C",
+    )?);
+    time_panels(
+        &f,
+        &format!("{title}: UDE estimates"),
+        time,
+        &[
+            (
+                "load UDE estimate and the lumped disturbance the external forces make (below (8))",
+                "Delta_L [m/s2]",
+                load,
+            ),
+            (
+                "cable UDE estimate and the lumped disturbance the external forces make",
+                "Delta_C [rad/s2]",
+                cable,
+            ),
+        ],
+    )?;
+    files.push(f);
+    let f = dir.join("commands.png");
+    time_panels(
+        &f,
+        &format!("{title}: commands"),
+        time,
+        &[
+            (
+                "collective thrust",
+                "T [N]",
+                vec![("T".into(), t.col("thrust_n")?.to_vec(), None)],
+            ),
+            (
+                "body-rate command",
+                "omega_Q [rad/s]",
+                xyz(t, "body_rate", "rad_s", "omega_Q")?,
+            ),
+        ],
+    )?;
+    files.push(f);
+    let f = dir.join("path.png");
+    path_plot(&f, &format!("{title}: load path"), t)?;
+    files.push(f);
+    Ok(files)
+}

@@ -1,0 +1,305 @@
+//! `qsls validate`: run the paper's simulation (`sim-*`) and experiment (`exp-*`) scenarios,
+//! check each against the paper's number and its own criteria, cross-check the MuJoCo runs on
+//! the rigid plant, plot every run, and write `report.md`.
+
+use crate::output::write_run;
+use crate::plot::{Table, plot_run};
+use crate::runner::{RunOutput, Summary};
+use crate::scenario::{self, PlantKind, Scenario};
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use std::fmt::Write;
+use std::path::Path;
+
+/// One criterion and how the run did.
+#[derive(Clone, Debug)]
+pub struct Check {
+    pub name: String,
+    pub passed: bool,
+    pub detail: String,
+}
+
+/// One scenario's outcome.
+#[derive(Clone, Debug)]
+pub struct Row {
+    pub scenario: Scenario,
+    pub summary: Summary,
+    pub checks: Vec<Check>,
+    /// The same scenario on the rigid plant (for MuJoCo runs).
+    pub cross: Option<Summary>,
+}
+
+/// The whole validation.
+#[derive(Clone, Debug)]
+pub struct Report {
+    pub rows: Vec<Row>,
+}
+
+impl Report {
+    pub fn all_ran(&self) -> bool {
+        self.rows
+            .iter()
+            .all(|r| !r.summary.diverged && r.cross.as_ref().is_none_or(|c| !c.diverged))
+    }
+}
+
+/// Value of a summary field by its `summary.json` name.
+fn metric(s: &Summary, name: &str) -> Option<f64> {
+    serde_json::to_value(s).ok()?.get(name)?.as_f64()
+}
+
+/// Scenario-specific criteria (issue 5): strikes damped, wind estimated with its sign.
+fn checks(s: &Scenario, out: &RunOutput) -> Vec<Check> {
+    let mut c = Vec::new();
+    if let Some(p) = &s.paper {
+        let ours = metric(&out.summary, &p.metric).unwrap_or(f64::NAN);
+        c.push(Check {
+            name: format!("{} at or under the paper's", p.metric),
+            passed: ours <= p.value,
+            detail: format!("{ours:.4} vs {:.4}", p.value),
+        });
+    }
+    let samples = &out.samples;
+    let impulses = &s.disturbance.impulses;
+    for (i, imp) in impulses.iter().enumerate() {
+        let end = impulses.get(i + 1).map_or(s.duration_s, |n| n.t_s);
+        let after: Vec<_> = samples
+            .iter()
+            .filter(|x| x.t >= imp.t_s + 3.0 && x.t < end)
+            .collect();
+        let worst = after.iter().map(|x| x.cable_angle_deg).fold(0.0, f64::max);
+        let peak = samples
+            .iter()
+            .filter(|x| x.t >= imp.t_s && x.t < imp.t_s + 3.0)
+            .map(|x| x.cable_rate_deg_s)
+            .fold(0.0, f64::max);
+        c.push(Check {
+            name: format!(
+                "strike {} at {} s damped: angle < 2 deg after 3 s",
+                i + 1,
+                imp.t_s
+            ),
+            passed: !after.is_empty() && worst < 2.0,
+            detail: format!("peak cable rate {peak:.0} deg/s, then angle <= {worst:.2} deg"),
+        });
+    }
+    let wind = &s.disturbance.wind;
+    let mut changes: Vec<f64> = wind.iter().flat_map(|w| [w.from_s, w.to_s]).collect();
+    changes.sort_by(f64::total_cmp);
+    for w in wind {
+        let dir = nalgebra::Vector3::from(w.velocity_m_s).normalize();
+        let late: Vec<_> = samples
+            .iter()
+            .filter(|x| x.t >= w.to_s - 10.0 && x.t < w.to_s)
+            .collect();
+        let along = late
+            .iter()
+            .map(|x| x.diagnostics.delta_l_hat.dot(&dir))
+            .sum::<f64>()
+            / late.len().max(1) as f64;
+        c.push(Check {
+            name: format!(
+                "wind {:?} m/s from {} s: Delta_L-hat settles with its sign",
+                w.velocity_m_s, w.from_s
+            ),
+            passed: along > 0.0,
+            detail: format!("mean Delta_L-hat along the wind over the last 10 s: {along:+.3} m/s2"),
+        });
+    }
+    for (i, &t0) in changes.iter().enumerate() {
+        let end = changes.get(i + 1).copied().unwrap_or(s.duration_s);
+        let worst = samples
+            .iter()
+            .filter(|x| x.t >= t0 + 5.0 && x.t < end)
+            .map(|x| x.load_error)
+            .fold(0.0, f64::max);
+        c.push(Check {
+            name: format!("wind change at {t0} s: load error < 2 cm after 5 s"),
+            passed: worst < 0.02,
+            detail: format!("max {:.2} cm", worst * 100.0),
+        });
+    }
+    c
+}
+
+fn names() -> Vec<&'static str> {
+    scenario::builtin_names()
+        .into_iter()
+        .filter(|n| n.starts_with("sim-") || n.starts_with("exp-"))
+        .collect()
+}
+
+/// Run everything, write `out/<scenario>/…` and `out/report.md`.
+pub fn validate(out: &Path, plant: Option<PlantKind>, progress: bool) -> Result<Report, String> {
+    let mut jobs: Vec<(Scenario, bool)> = Vec::new();
+    for name in names() {
+        let mut sets = Vec::new();
+        if let Some(p) = plant {
+            sets.push(format!("plant.kind=\"{}\"", p.name()));
+        }
+        let s = scenario::load(name, &sets)?;
+        let cross = s.plant.kind == PlantKind::Mujoco;
+        jobs.push((s.clone(), false));
+        if cross {
+            let mut r = s;
+            r.plant.kind = PlantKind::Rigid;
+            jobs.push((r, true));
+        }
+    }
+    let bar = if progress {
+        ProgressBar::new(jobs.len() as u64)
+    } else {
+        ProgressBar::hidden()
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} runs {msg} [{elapsed}]")
+            .map_err(|e| e.to_string())?,
+    );
+    let results: Vec<Result<(Scenario, bool, RunOutput), String>> = jobs
+        .into_par_iter()
+        .map(|(s, is_cross)| {
+            let run = s.run()?;
+            bar.inc(1);
+            bar.set_message(s.name.clone());
+            Ok((s, is_cross, run))
+        })
+        .collect();
+    bar.finish_and_clear();
+    let mut rows: Vec<Row> = Vec::new();
+    let mut crosses = Vec::new();
+    for r in results {
+        let (s, is_cross, run) = r?;
+        if is_cross {
+            crosses.push((s.name.clone(), run.summary));
+            continue;
+        }
+        let dir = out.join(&s.name);
+        write_run(&dir, &run).map_err(|e| format!("cannot write {}: {e}", dir.display()))?;
+        plot_run(
+            &Table::from_samples(&run.samples),
+            s.window_s,
+            &s.name,
+            &dir,
+        )?;
+        rows.push(Row {
+            checks: checks(&s, &run),
+            summary: run.summary,
+            cross: None,
+            scenario: s,
+        });
+    }
+    for (name, summary) in crosses {
+        if let Some(row) = rows.iter_mut().find(|r| r.scenario.name == name) {
+            row.cross = Some(summary);
+        }
+    }
+    rows.sort_by(|a, b| a.scenario.name.cmp(&b.scenario.name));
+    let report = Report { rows };
+    std::fs::write(out.join("report.md"), markdown(&report))
+        .map_err(|e| format!("cannot write report.md: {e}"))?;
+    Ok(report)
+}
+
+/// The summary table printed by `qsls validate` and at the top of `report.md`.
+pub fn table(r: &Report) -> String {
+    let mut t = String::from(
+        "| scenario | plant | paper | ours | at or under | other checks | diverged |\n|---|---|---|---|---|---|---|\n",
+    );
+    for row in &r.rows {
+        let s = &row.summary;
+        let (paper, ours, under) = match &row.scenario.paper {
+            Some(p) => {
+                let v = metric(s, &p.metric).unwrap_or(f64::NAN);
+                (
+                    format!("{:.2} cm ({})", p.value * 100.0, p.source),
+                    format!("{:.2} cm", v * 100.0),
+                    if v <= p.value { "yes" } else { "**no**" }.to_string(),
+                )
+            }
+            None => (
+                "–".into(),
+                format!("{:.2} cm", s.mean_load_error_m * 100.0),
+                "–".into(),
+            ),
+        };
+        let others: Vec<&Check> = row
+            .checks
+            .iter()
+            .filter(|c| !c.name.contains("paper"))
+            .collect();
+        let other = if others.is_empty() {
+            "–".to_string()
+        } else {
+            format!(
+                "{}/{} passed",
+                others.iter().filter(|c| c.passed).count(),
+                others.len()
+            )
+        };
+        let _ = writeln!(
+            t,
+            "| {} | {} | {paper} | {ours} | {under} | {other} | {} |",
+            s.scenario,
+            s.plant,
+            if s.diverged { "**yes**" } else { "no" }
+        );
+    }
+    t
+}
+
+fn markdown(r: &Report) -> String {
+    let mut m = String::from(
+        "# qsls validation report\n\nGenerated by `qsls validate`. \"ours\" is the steady-state mean load position error over each scenario's window (`mean_load_error_m`).\n\n",
+    );
+    m += &table(r);
+    m += "\n## Cross-check: the same scenario on the rigid analytic plant\n\n| scenario | MuJoCo | rigid | difference |\n|---|---|---|---|\n";
+    for row in r.rows.iter().filter(|r| r.cross.is_some()) {
+        let (a, b) = (
+            row.summary.mean_load_error_m,
+            row.cross.as_ref().unwrap().mean_load_error_m,
+        );
+        let _ = writeln!(
+            m,
+            "| {} | {:.3} mm | {:.3} mm | {:.1} % |",
+            row.summary.scenario,
+            a * 1e3,
+            b * 1e3,
+            (a - b).abs() / b * 100.0
+        );
+    }
+    m += "\n## Checks\n\n";
+    for row in &r.rows {
+        for c in &row.checks {
+            let _ = writeln!(
+                m,
+                "- {} — {}: **{}** ({})",
+                row.summary.scenario,
+                c.name,
+                if c.passed { "pass" } else { "FAIL" },
+                c.detail
+            );
+        }
+    }
+    m += "\n## Runs\n\n";
+    for row in &r.rows {
+        let name = &row.summary.scenario;
+        let _ = writeln!(m, "### {name}\n\n{}\n", row.scenario.description);
+        let s = &row.summary;
+        let _ = writeln!(
+            m,
+            "mean / rms / max load error {:.2} / {:.2} / {:.2} cm, mean quadrotor error {:.2} cm, min tension {:.3} N, max cable angle {:.1} deg, max P {:.4}.\n",
+            s.mean_load_error_m * 100.0,
+            s.rms_load_error_m * 100.0,
+            s.max_load_error_m * 100.0,
+            s.mean_quad_error_m * 100.0,
+            s.min_tension_n,
+            s.max_cable_angle_deg,
+            s.max_feasibility_p
+        );
+        for p in ["error", "cable", "estimates", "commands", "path"] {
+            let _ = writeln!(m, "![{name} {p}]({name}/{p}.png)");
+        }
+        m += "\n";
+    }
+    m
+}

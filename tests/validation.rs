@@ -1,0 +1,57 @@
+//! `qsls validate`: the paper's experiments as scenarios, held to the paper's numbers (issue 5).
+
+use qsls::validate::validate;
+
+#[test]
+fn validation_holds_the_papers_experimental_results_and_writes_the_report() {
+    let dir = std::env::temp_dir().join(format!("qsls-validate-{}", std::process::id()));
+    let report = validate(&dir, None, false).expect("validation runs");
+    assert!(report.all_ran(), "a scenario diverged");
+    let row = |name: &str| {
+        report
+            .rows
+            .iter()
+            .find(|r| r.summary.scenario == name)
+            .unwrap_or_else(|| panic!("no row {name}"))
+    };
+    for (name, bound) in [
+        ("exp-lissajous-0.5", 0.0301),
+        ("exp-lissajous-1.0", 0.0736),
+        ("exp-tether-offset", 0.036),
+        ("exp-cable-length", 0.066),
+    ] {
+        let r = row(name);
+        assert!(
+            r.summary.mean_load_error_m <= bound,
+            "{name}: {} > {bound}",
+            r.summary.mean_load_error_m
+        );
+        let cross = r
+            .cross
+            .as_ref()
+            .expect("MuJoCo runs are cross-checked on the rigid plant");
+        let (a, b) = (r.summary.mean_load_error_m, cross.mean_load_error_m);
+        assert!(
+            (a - b).abs() <= 0.1 * b || (a - b).abs() <= 0.002,
+            "{name}: MuJoCo {a} vs rigid {b}"
+        );
+    }
+    for name in ["exp-strikes", "exp-wind"] {
+        let r = row(name);
+        assert!(!r.checks.is_empty());
+        for c in &r.checks {
+            assert!(c.passed, "{name}: {} failed ({})", c.name, c.detail);
+        }
+    }
+    assert_eq!(row("exp-strikes").checks.len(), 4);
+    assert_eq!(row("exp-wind").checks.len(), 6);
+    let md = std::fs::read_to_string(dir.join("report.md")).unwrap();
+    assert!(md.contains("| exp-wind |") && md.contains("Cross-check"));
+    for name in ["exp-wind", "sim-lissajous"] {
+        for p in ["error", "cable", "estimates", "commands", "path"] {
+            let f = dir.join(name).join(format!("{p}.png"));
+            let bytes = std::fs::read(&f).unwrap_or_else(|_| panic!("{} missing", f.display()));
+            assert_eq!(&bytes[1..4], b"PNG");
+        }
+    }
+}
