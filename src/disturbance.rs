@@ -256,8 +256,11 @@ impl Disturbances {
         let (mut load, mut quad) = self.brownian_at(t);
         load += Vector3::from(self.cfg.constant_load_n);
         quad += Vector3::from(self.cfg.constant_quad_n);
+        // the step that holds an impulse is found by index, so float round-off in t cannot
+        // place it in two steps (or none)
+        let step = |x: f64| (x / dt + 1e-6).floor();
         for imp in &self.cfg.impulses {
-            if imp.t_s >= t && imp.t_s < t + dt {
+            if step(imp.t_s) == step(t) {
                 let f = Vector3::from(imp.impulse_ns) / dt;
                 match imp.body {
                     Body::Load => load += f,
@@ -317,6 +320,30 @@ mod tests {
                 theory
             );
         }
+    }
+
+    #[test]
+    fn impulse_on_a_step_boundary_lands_once_despite_round_off() {
+        let cfg = DisturbanceConfig {
+            brownian: false,
+            impulses: vec![Impulse {
+                t_s: 5.0,
+                body: Body::Load,
+                impulse_ns: [0.03, 0.0, 0.0],
+            }],
+            ..Default::default()
+        };
+        let mut d = Disturbances::new(&cfg);
+        let dt = 1e-3;
+        // the runner's clock: control steps of 10 ms, 10 plant steps each
+        let mut total = 0.0;
+        for i in 0..1000 {
+            for k in 0..10 {
+                let t = i as f64 * 0.01 + k as f64 * dt;
+                total += d.forces(t, dt).load.x * dt;
+            }
+        }
+        assert!((total - 0.03).abs() < 1e-12, "applied {total} N s");
     }
 
     #[test]

@@ -62,7 +62,9 @@ impl Table {
     }
 }
 
-type Series<'a> = (String, Vec<f64>, Option<f64>);
+/// A line: label, values, an optional constant drawn dashed (e.g. a mean), and whether it sets
+/// the panel's y-range (a reference that spikes, like a strike's force, is drawn clipped).
+type Series<'a> = (String, Vec<f64>, Option<f64>, bool);
 
 /// Indices to draw: at most ~4000 points.
 fn every(n: usize) -> usize {
@@ -90,7 +92,7 @@ fn time_panels(
     for (area, (name, ylabel, series)) in areas.iter().zip(panels) {
         let mut lo = f64::INFINITY;
         let mut hi = f64::NEG_INFINITY;
-        for (_, ys, c) in series {
+        for (_, ys, c, _) in series.iter().filter(|s| s.3) {
             for y in ys.iter().chain(c.iter()).filter(|y| y.is_finite()) {
                 lo = lo.min(*y);
                 hi = hi.max(*y);
@@ -113,7 +115,7 @@ fn time_panels(
             .y_desc(*ylabel)
             .draw()
             .map_err(err)?;
-        for (i, (label, ys, constant)) in series.iter().enumerate() {
+        for (i, (label, ys, constant, _)) in series.iter().enumerate() {
             let color = Palette99::pick(i).to_rgba();
             let pts: Vec<(f64, f64)> = t
                 .iter()
@@ -230,17 +232,34 @@ fn path_plot(path: &Path, title: &str, t: &Table) -> Result<(), String> {
     root.present().map_err(err)
 }
 
+/// A line that sets the panel's range.
+fn line(label: &str, values: &[f64]) -> Series<'static> {
+    (label.to_string(), values.to_vec(), None, true)
+}
+
 fn xyz(t: &Table, base: &str, unit: &str, label: &str) -> Result<Vec<Series<'static>>, String> {
     ["x", "y", "z"]
         .iter()
         .map(|c| {
-            Ok((
-                format!("{label} {c}"),
-                t.col(&format!("{base}_{c}_{unit}"))?.to_vec(),
-                None,
+            Ok(line(
+                &format!("{label} {c}"),
+                t.col(&format!("{base}_{c}_{unit}"))?,
             ))
         })
         .collect()
+}
+
+/// The same, drawn clipped to the other lines' range (a reference that may spike).
+fn xyz_reference(
+    t: &Table,
+    base: &str,
+    unit: &str,
+    label: &str,
+) -> Result<Vec<Series<'static>>, String> {
+    Ok(xyz(t, base, unit, label)?
+        .into_iter()
+        .map(|(l, v, c, _)| (l, v, c, false))
+        .collect())
 }
 
 /// All plots of a run into `dir`; returns the files written.
@@ -262,6 +281,10 @@ pub fn plot_run(
     let mean = in_window.iter().sum::<f64>() / in_window.len().max(1) as f64;
     let mut files = Vec::new();
     let f = dir.join("error.png");
+    let mean_label = format!(
+        "|e_p|, mean over [{}, {}] s = {:.4} m",
+        window[0], window[1], mean
+    );
     time_panels(
         &f,
         &format!("{title}: tracking error"),
@@ -270,23 +293,12 @@ pub fn plot_run(
             (
                 "load position error",
                 "|p_L - p_d| [m]",
-                vec![(
-                    format!(
-                        "|e_p|, mean over [{}, {}] s = {:.4} m",
-                        window[0], window[1], mean
-                    ),
-                    err_load.to_vec(),
-                    Some(mean),
-                )],
+                vec![(mean_label, err_load.to_vec(), Some(mean), true)],
             ),
             (
                 "quadrotor position error",
                 "|p_Q - p_Qd| [m]",
-                vec![(
-                    "|p_Q - (p_d + l n_d)|".into(),
-                    t.col("quad_error_m")?.to_vec(),
-                    None,
-                )],
+                vec![line("|p_Q - (p_d + l n_d)|", t.col("quad_error_m")?)],
             ),
         ],
     )?;
@@ -300,35 +312,31 @@ pub fn plot_run(
             (
                 "cable angle from vertical",
                 "theta [deg]",
-                vec![(
-                    "theta = arccos(-n'e3)".into(),
-                    t.col("cable_angle_deg")?.to_vec(),
-                    None,
-                )],
+                vec![line("theta = arccos(-n'e3)", t.col("cable_angle_deg")?)],
             ),
             (
-                "cable angular velocity",
+                "cable angular velocity (as the controller measured it)",
                 "|omega| [deg/s]",
-                vec![("|omega|".into(), t.col("cable_rate_deg_s")?.to_vec(), None)],
+                vec![line("|omega|", t.col("cable_rate_deg_s")?)],
             ),
             (
                 "cable tension",
                 "T_L [N]",
-                vec![("tension".into(), t.col("tension_n")?.to_vec(), None)],
+                vec![line("tension", t.col("tension_n")?)],
             ),
         ],
     )?;
     files.push(f);
     let f = dir.join("estimates.png");
     let mut load = xyz(t, "delta_l_hat", "m_s2", "Delta_L-hat")?;
-    load.extend(xyz(
+    load.extend(xyz_reference(
         t,
         "delta_l_external",
         "m_s2",
         "external-force part of Delta_L",
     )?);
     let mut cable = xyz(t, "delta_c_hat", "rad_s2", "Delta_C-hat")?;
-    cable.extend(xyz(
+    cable.extend(xyz_reference(
         t,
         "delta_c_external",
         "rad_s2",
@@ -361,7 +369,7 @@ pub fn plot_run(
             (
                 "collective thrust",
                 "T [N]",
-                vec![("T".into(), t.col("thrust_n")?.to_vec(), None)],
+                vec![line("T", t.col("thrust_n")?)],
             ),
             (
                 "body-rate command",

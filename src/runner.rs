@@ -52,7 +52,7 @@ pub struct Sample {
     pub feasibility_p: f64,
     pub command: Command,
     pub diagnostics: Diagnostics,
-    /// External forces applied at this step [N].
+    /// External forces, averaged over the control step [N].
     pub forces: ExternalForces,
     /// The part of the lumped disturbances that the external forces make, from the formulas
     /// below (8) with the true masses and cable direction: `Δ_Lx ⊃ d_L/m_L - m_Q n nᵀd_L/
@@ -193,6 +193,7 @@ impl ClosedLoop<'_> {
                 break;
             }
             if i < n_steps {
+                let mut sample_n = Vector3::zeros();
                 for k in 0..substeps {
                     let ts = t + k as f64 * cfg.plant_dt_s;
                     let mut forces = self.disturbances.forces(ts, cfg.plant_dt_s);
@@ -202,15 +203,17 @@ impl ClosedLoop<'_> {
                             .drag(ts, &now.load_velocity, &now.quad_velocity);
                     forces.load += drag_l;
                     forces.quad += drag_q;
+                    // the mean over the control step (an impulse inside it shows up)
+                    sample.forces.load += forces.load / substeps as f64;
+                    sample.forces.quad += forces.quad / substeps as f64;
                     if k == 0 {
-                        sample.forces = forces;
-                        let n = (now.quad_position - now.load_position).normalize();
-                        (sample.delta_l_external, sample.delta_c_external) =
-                            external_lumped(&forces, &n, &self.true_model);
+                        sample_n = (now.quad_position - now.load_position).normalize();
                     }
                     self.plant.step(&out.command, &forces, cfg.plant_dt_s);
                     sample.tension = sample.tension.min(self.plant.tension());
                 }
+                (sample.delta_l_external, sample.delta_c_external) =
+                    external_lumped(&sample.forces, &sample_n, &self.true_model);
             } else {
                 sample.tension = self.plant.tension();
             }
