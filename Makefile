@@ -42,6 +42,10 @@ test: fmu
 demo: fmu
 	$(QSLS) validate --out $(OUT)/validation
 
+# The controller as an FMI 2.0 Co-Simulation FMU; also refreshes the committed modelDescription.xml.
+fmu: build
+	target/release/package-fmu target/release/libqsls_fmu.so $(FMU) modelDescription.xml
+
 bench:
 	$(CARGO) bench --bench core
 

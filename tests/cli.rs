@@ -9,9 +9,9 @@ fn qsls(args: &[&str]) -> std::process::Output {
         .expect("qsls runs")
 }
 
-#[test]
-fn run_writes_timeseries_and_summary_with_the_documented_fields() {
-    let dir = std::env::temp_dir().join(format!("qsls-cli-{}", std::process::id()));
+/// A 2 s hover run into a fresh temporary folder.
+fn short_hover(tag: &str) -> (std::path::PathBuf, std::process::Output) {
+    let dir = std::env::temp_dir().join(format!("qsls-{tag}-{}", std::process::id()));
     let out = qsls(&[
         "run",
         "hover",
@@ -22,6 +22,12 @@ fn run_writes_timeseries_and_summary_with_the_documented_fields() {
         "--set",
         "window_s=[1,2]",
     ]);
+    (dir, out)
+}
+
+#[test]
+fn run_writes_timeseries_and_summary_with_the_documented_fields() {
+    let (dir, out) = short_hover("cli");
     assert!(
         out.status.success(),
         "{}",
@@ -97,17 +103,7 @@ fn list_names_the_builtin_scenarios() {
 
 #[test]
 fn plot_replots_a_saved_run() {
-    let dir = std::env::temp_dir().join(format!("qsls-plot-{}", std::process::id()));
-    let out = qsls(&[
-        "run",
-        "hover",
-        "--out",
-        dir.to_str().unwrap(),
-        "--set",
-        "duration_s=2",
-        "--set",
-        "window_s=[1,2]",
-    ]);
+    let (dir, out) = short_hover("plot");
     assert!(out.status.success());
     let out = qsls(&["plot", dir.to_str().unwrap()]);
     assert!(

@@ -118,6 +118,11 @@ struct Builder {
     list: Vec<Variable>,
 }
 
+/// `(min, max, min excluded)`.
+type Range = (Option<f64>, Option<f64>, bool);
+const ANY: Range = (None, None, false);
+const POSITIVE: Range = (Some(0.0), None, true);
+
 impl Builder {
     #[allow(clippy::too_many_arguments)]
     fn push(
@@ -128,7 +133,7 @@ impl Builder {
         variability: Variability,
         unit: &'static str,
         start: f64,
-        range: (Option<f64>, Option<f64>, bool),
+        range: Range,
         description: String,
     ) -> usize {
         self.list.push(Variable {
@@ -152,6 +157,7 @@ impl Builder {
         v: Variability,
         unit: &'static str,
         start: f64,
+        range: Range,
         desc: &str,
     ) -> usize {
         self.push(
@@ -161,27 +167,7 @@ impl Builder {
             v,
             unit,
             start,
-            (None, None, false),
-            desc.into(),
-        )
-    }
-    fn positive(
-        &mut self,
-        name: &str,
-        c: Causality,
-        v: Variability,
-        unit: &'static str,
-        start: f64,
-        desc: &str,
-    ) -> usize {
-        self.push(
-            name.into(),
-            Kind::Real,
-            c,
-            v,
-            unit,
-            start,
-            (Some(0.0), None, true),
+            range,
             desc.into(),
         )
     }
@@ -232,6 +218,7 @@ impl Builder {
                 v,
                 unit,
                 start[i],
+                ANY,
                 &format!("{desc}, component {}", i + 1),
             )
         })
@@ -304,6 +291,7 @@ pub fn variables() -> Variables {
         Discrete,
         "N",
         0.0,
+        ANY,
         "Collective thrust T along -R e3, eq (6)",
     );
     let body_rates = b.vec(
@@ -328,6 +316,7 @@ pub fn variables() -> Variables {
         Discrete,
         "m",
         0.0,
+        ANY,
         "Load position error norm |e_p|",
     );
     let delta_l_hat = b.vec(
@@ -360,9 +349,10 @@ pub fn variables() -> Variables {
         Discrete,
         "N",
         0.0,
+        ANY,
         "Desired cable tension T_x = n'F_xd, eq (10)",
     );
-    let max_feasibility_p = b.real("diagnostics.max_feasibility_p", Output, Discrete, "", 0.0, "Largest P(t) of Definition 1 over the reference so far (believed parameters; must stay < 1)");
+    let max_feasibility_p = b.real("diagnostics.max_feasibility_p", Output, Discrete, "", 0.0, ANY, "Largest P(t) of Definition 1 over the reference so far (believed parameters; must stay < 1)");
     let samples = b.push(
         "diagnostics.samples".into(),
         Kind::Integer,
@@ -374,36 +364,40 @@ pub fn variables() -> Variables {
         "Control updates performed".into(),
     );
     // Parameters.
-    let m_q = b.positive(
+    let m_q = b.real(
         "model.m_q",
         Parameter,
         Fixed,
         "kg",
         0.21,
+        POSITIVE,
         "Quadrotor mass the controller believes",
     );
-    let m_l = b.positive(
+    let m_l = b.real(
         "model.m_l",
         Parameter,
         Fixed,
         "kg",
         0.05,
+        POSITIVE,
         "Load mass the controller believes",
     );
-    let ell = b.positive(
+    let ell = b.real(
         "model.ell",
         Parameter,
         Fixed,
         "m",
         0.6,
+        POSITIVE,
         "Cable length the controller believes",
     );
-    let g = b.positive(
+    let g = b.real(
         "model.g",
         Parameter,
         Fixed,
         "m/s2",
         9.81,
+        POSITIVE,
         "Gravitational acceleration (along +e3, down)",
     );
     let gain_names = [
@@ -431,14 +425,16 @@ pub fn variables() -> Variables {
         Tunable,
         "rad",
         0.0,
+        ANY,
         "Desired yaw psi_d",
     );
-    let control_period = b.positive(
+    let control_period = b.real(
         "control.period",
         Parameter,
         Fixed,
         "s",
         0.001,
+        POSITIVE,
         "Control period: the law is sampled on the grid startTime + k*period inside each doStep",
     );
     let reference_source = b.choice(
