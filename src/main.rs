@@ -1,7 +1,7 @@
 //! `qsls`: run the paper's scenarios from the command line.
 
 use clap::{Parser, Subcommand};
-use qsls::scenario::{self, PlantKind};
+use qsls::scenario::{self, ControllerKind, PlantKind};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -29,6 +29,12 @@ enum Cmd {
         /// Fly every scenario on this plant instead of its own.
         #[arg(long)]
         plant: Option<PlantKind>,
+        /// Fly every scenario with this controller instead of its own.
+        #[arg(long)]
+        controller: Option<ControllerKind>,
+        /// Also fly every scenario with each baseline controller, and add a column for each.
+        #[arg(long)]
+        compare: bool,
     },
     /// Re-plot a run from DIR/timeseries.csv (and DIR/summary.json for the window).
     Plot { dir: PathBuf },
@@ -57,6 +63,9 @@ enum Cmd {
         /// Which plant flies it (overrides `plant.kind`).
         #[arg(long)]
         plant: Option<PlantKind>,
+        /// Which controller flies it (overrides `controller.kind`): ude, nominal, ude-paper.
+        #[arg(long)]
+        controller: Option<ControllerKind>,
     },
 }
 
@@ -73,7 +82,12 @@ fn main() -> ExitCode {
             }
             ExitCode::SUCCESS
         }
-        Cmd::Validate { out, plant } => match qsls::validate::validate(&out, plant, true) {
+        Cmd::Validate {
+            out,
+            plant,
+            controller,
+            compare,
+        } => match qsls::validate::validate(&out, plant, controller, compare, true) {
             Ok(report) => {
                 print!("{}", qsls::validate::table(&report));
                 println!("report: {}", out.join("report.md").display());
@@ -156,9 +170,13 @@ fn main() -> ExitCode {
             out,
             mut sets,
             plant,
+            controller,
         } => {
             if let Some(p) = plant {
                 sets.push(format!("plant.kind=\"{}\"", p.name()));
+            }
+            if let Some(c) = controller {
+                sets.push(format!("controller.kind=\"{}\"", c.name()));
             }
             let s = match scenario::load(&which, &sets) {
                 Ok(s) => s,

@@ -80,6 +80,28 @@ pub enum ControllerKind {
     /// The UDE-based law of Sec. IV (design.md §8).
     #[default]
     Ude,
+    /// The same backstepping law without the UDEs (`k_L = k_C = 0`).
+    Nominal,
+    /// The UDE law with the paper's printed derivative definition (design.md §8: unstable).
+    UdePaper,
+}
+
+impl ControllerKind {
+    pub fn name(&self) -> &'static str {
+        match self {
+            ControllerKind::Ude => "ude",
+            ControllerKind::Nominal => "nominal",
+            ControllerKind::UdePaper => "ude-paper",
+        }
+    }
+}
+
+impl std::str::FromStr for ControllerKind {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        serde_json::from_value(Value::String(s.to_string()))
+            .map_err(|_| format!("unknown controller '{s}' (known: ude, nominal, ude-paper)"))
+    }
 }
 
 /// The controller and what it believes.
@@ -382,14 +404,23 @@ impl Scenario {
         Ok(())
     }
 
+    /// The UDE law's parameters, with what the controller kind changes applied.
     pub fn ude_params(&self) -> UdeParams {
         let c = &self.controller;
-        UdeParams {
+        let mut p = UdeParams {
             model: c.model,
             gains: c.gains,
             options: c.options,
             yaw_d: c.yaw_d,
+        };
+        match c.kind {
+            ControllerKind::Ude => {}
+            ControllerKind::Nominal => (p.gains.k_l, p.gains.k_c) = (0.0, 0.0),
+            ControllerKind::UdePaper => {
+                p.options.derivatives = controller::DerivativeModel::PaperNominal
+            }
         }
+        p
     }
 
     pub fn run_config(&self) -> RunConfig {
@@ -439,9 +470,8 @@ impl Scenario {
     }
 
     pub fn build_controller(&self) -> Box<dyn Controller> {
-        match self.controller.kind {
-            ControllerKind::Ude => Box::new(UdeController::new(self.ude_params())),
-        }
+        // every kind so far is the UDE law with parameters changed (see `ude_params`)
+        Box::new(UdeController::new(self.ude_params()))
     }
 
     /// Run the scenario in memory (an error if the plant cannot be built).
@@ -451,7 +481,6 @@ impl Scenario {
         let trajectory = self.trajectory.build();
         let mut disturbances = Disturbances::new(&self.disturbance);
         let mut sensor = Sensor::new(&self.sensing);
-        let controller_name = controller.name().to_string();
         Ok(ClosedLoop {
             plant: plant.as_mut(),
             controller: controller.as_mut(),
@@ -464,7 +493,7 @@ impl Scenario {
             labels: RunLabels {
                 scenario: self.name.clone(),
                 plant: self.plant.kind.name().into(),
-                controller: controller_name,
+                controller: self.controller.kind.name().to_string(),
             },
         }
         .run())

@@ -5,7 +5,7 @@
 use crate::output::write_run;
 use crate::plot::{Table, plot_run};
 use crate::runner::{RunOutput, Summary};
-use crate::scenario::{self, PlantKind, Scenario};
+use crate::scenario::{self, ControllerKind, PlantKind, Scenario};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use std::fmt::Write;
@@ -27,6 +27,19 @@ pub struct Row {
     pub checks: Vec<Check>,
     /// The same scenario on the rigid plant (for MuJoCo runs).
     pub cross: Option<Summary>,
+    /// The same scenario with each baseline controller (`--compare`).
+    pub compare: Vec<(ControllerKind, Summary)>,
+}
+
+/// Baselines `--compare` flies.
+pub const BASELINES: [ControllerKind; 2] = [ControllerKind::Nominal, ControllerKind::UdePaper];
+
+/// Why a run is in the batch.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Role {
+    Main,
+    Cross,
+    Compare(ControllerKind),
 }
 
 /// The whole validation.
@@ -129,21 +142,37 @@ fn names() -> Vec<&'static str> {
         .collect()
 }
 
-/// Run everything, write `out/<scenario>/…` and `out/report.md`.
-pub fn validate(out: &Path, plant: Option<PlantKind>, progress: bool) -> Result<Report, String> {
-    let mut jobs: Vec<(Scenario, bool)> = Vec::new();
+/// Run everything, write `out/<scenario>/…` and `out/report.md`. `plant` and `controller`
+/// override every scenario's own; `compare` adds a run per baseline.
+pub fn validate(
+    out: &Path,
+    plant: Option<PlantKind>,
+    controller: Option<ControllerKind>,
+    compare: bool,
+    progress: bool,
+) -> Result<Report, String> {
+    let mut jobs: Vec<(Scenario, Role)> = Vec::new();
     for name in names() {
         let mut sets = Vec::new();
         if let Some(p) = plant {
             sets.push(format!("plant.kind=\"{}\"", p.name()));
         }
+        if let Some(c) = controller {
+            sets.push(format!("controller.kind=\"{}\"", c.name()));
+        }
         let s = scenario::load(name, &sets)?;
-        let cross = s.plant.kind == PlantKind::Mujoco;
-        jobs.push((s.clone(), false));
-        if cross {
-            let mut r = s;
+        jobs.push((s.clone(), Role::Main));
+        if s.plant.kind == PlantKind::Mujoco {
+            let mut r = s.clone();
             r.plant.kind = PlantKind::Rigid;
-            jobs.push((r, true));
+            jobs.push((r, Role::Cross));
+        }
+        if compare {
+            for kind in BASELINES {
+                let mut r = s.clone();
+                r.controller.kind = kind;
+                jobs.push((r, Role::Compare(kind)));
+            }
         }
     }
     let bar = if progress {
@@ -155,22 +184,22 @@ pub fn validate(out: &Path, plant: Option<PlantKind>, progress: bool) -> Result<
         ProgressStyle::with_template("{bar:40} {pos}/{len} runs {msg} [{elapsed}]")
             .map_err(|e| e.to_string())?,
     );
-    let results: Vec<Result<(Scenario, bool, RunOutput), String>> = jobs
+    let results: Vec<Result<(Scenario, Role, RunOutput), String>> = jobs
         .into_par_iter()
-        .map(|(s, is_cross)| {
+        .map(|(s, role)| {
             let run = s.run()?;
             bar.inc(1);
             bar.set_message(s.name.clone());
-            Ok((s, is_cross, run))
+            Ok((s, role, run))
         })
         .collect();
     bar.finish_and_clear();
     let mut rows: Vec<Row> = Vec::new();
-    let mut crosses = Vec::new();
+    let mut extra = Vec::new();
     for r in results {
-        let (s, is_cross, run) = r?;
-        if is_cross {
-            crosses.push((s.name.clone(), run.summary));
+        let (s, role, run) = r?;
+        if role != Role::Main {
+            extra.push((s.name.clone(), role, run.summary));
             continue;
         }
         let dir = out.join(&s.name);
@@ -185,12 +214,17 @@ pub fn validate(out: &Path, plant: Option<PlantKind>, progress: bool) -> Result<
             checks: checks(&s, &run),
             summary: run.summary,
             cross: None,
+            compare: Vec::new(),
             scenario: s,
         });
     }
-    for (name, summary) in crosses {
+    for (name, role, summary) in extra {
         if let Some(row) = rows.iter_mut().find(|r| r.scenario.name == name) {
-            row.cross = Some(summary);
+            match role {
+                Role::Cross => row.cross = Some(summary),
+                Role::Compare(kind) => row.compare.push((kind, summary)),
+                Role::Main => {}
+            }
         }
     }
     rows.sort_by(|a, b| a.scenario.name.cmp(&b.scenario.name));
@@ -200,11 +234,23 @@ pub fn validate(out: &Path, plant: Option<PlantKind>, progress: bool) -> Result<
     Ok(report)
 }
 
-/// The summary table printed by `qsls validate` and at the top of `report.md`.
+/// The summary table printed by `qsls validate` and at the top of `report.md`: one row per
+/// scenario, a column per baseline with `--compare`.
 pub fn table(r: &Report) -> String {
+    let kinds: Vec<ControllerKind> = r
+        .rows
+        .first()
+        .map(|row| row.compare.iter().map(|c| c.0).collect())
+        .unwrap_or_default();
     let mut t = String::from(
-        "| scenario | plant | paper | ours | at or under | other checks | diverged |\n|---|---|---|---|---|---|---|\n",
+        "| scenario | plant | controller | paper | ours | at or under | other checks | diverged |",
     );
+    for k in &kinds {
+        let _ = write!(t, " {} |", k.name());
+    }
+    t += "\n|---|---|---|---|---|---|---|---|";
+    t += &"---|".repeat(kinds.len());
+    t += "\n";
     for row in &r.rows {
         let s = &row.summary;
         let (paper, ours, under) = match &row.scenario.paper {
@@ -236,13 +282,25 @@ pub fn table(r: &Report) -> String {
                 others.len()
             )
         };
-        let _ = writeln!(
+        let _ = write!(
             t,
-            "| {} | {} | {paper} | {ours} | {under} | {other} | {} |",
+            "| {} | {} | {} | {paper} | {ours} | {under} | {other} | {} |",
             s.scenario,
             s.plant,
+            s.controller,
             if s.diverged { "**yes**" } else { "no" }
         );
+        for k in &kinds {
+            let cell = match row.compare.iter().find(|c| c.0 == *k) {
+                Some((_, c)) if c.diverged => {
+                    format!("diverged at {:.1} s", c.diverged_at_s.unwrap_or(f64::NAN))
+                }
+                Some((_, c)) => format!("{:.2} cm", c.mean_load_error_m * 100.0),
+                None => "–".into(),
+            };
+            let _ = write!(t, " {cell} |");
+        }
+        t += "\n";
     }
     t
 }

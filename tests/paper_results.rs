@@ -108,3 +108,15 @@ fn k_n_cable_feedforward_variant_also_converges() {
     assert_healthy(&s);
     assert!(s.mean_load_error_m <= 1e-4);
 }
+
+/// The baseline kinds are the laws they name (a run labelled `nominal` must fly without UDEs).
+#[test]
+fn baseline_controller_kinds_are_the_laws_they_name() {
+    let (a, _) = run("sim-line", &["controller.kind=\"nominal\""]);
+    let (b, _) = run("sim-line", &NO_UDE);
+    assert_eq!(a.controller, "nominal");
+    assert_eq!(a.mean_load_error_m, b.mean_load_error_m);
+    let (c, _) = run("sim-lissajous-nodist", &["controller.kind=\"ude-paper\""]);
+    assert_eq!(c.controller, "ude-paper");
+    assert!(c.diverged);
+}

@@ -5,7 +5,7 @@ use qsls::validate::validate;
 #[test]
 fn validation_holds_the_papers_experimental_results_and_writes_the_report() {
     let dir = std::env::temp_dir().join(format!("qsls-validate-{}", std::process::id()));
-    let report = validate(&dir, None, false).expect("validation runs");
+    let report = validate(&dir, None, None, false, false).expect("validation runs");
     assert!(report.all_ran(), "a scenario diverged");
     let row = |name: &str| {
         report
