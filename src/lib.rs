@@ -8,6 +8,7 @@
 //! - [`output`]: CSV and JSON files of a run.
 //! - [`sensing`]: what the controller sees: the true state or the motion-capture loop.
 //! - [`plot`]: PNG plots of a run; [`validate`]: the paper's scenarios, checked, with a report.
+//! - [`sweep`]: many runs of one scenario with random seeds and parameters.
 //!
 //! The control law itself lives in the `controller` crate.
 
@@ -18,4 +19,5 @@ pub mod plot;
 pub mod runner;
 pub mod scenario;
 pub mod sensing;
+pub mod sweep;
 pub mod validate;

@@ -36,6 +36,28 @@ enum Cmd {
         #[arg(long)]
         compare: bool,
     },
+    /// Many runs of one scenario with random disturbance seeds and parameters drawn uniformly in
+    /// ranges, in parallel; writes DIR/sweep.json and DIR/histogram.png, prints the statistics.
+    Sweep {
+        scenario: String,
+        #[arg(long, default_value_t = 100)]
+        runs: usize,
+        /// `key=lo..hi`, e.g. `plant.model.m_l=0.03..0.08` (repeatable).
+        #[arg(long = "vary", value_name = "KEY=LO..HI")]
+        varies: Vec<qsls::sweep::Vary>,
+        #[arg(long)]
+        controller: Option<ControllerKind>,
+        #[arg(long)]
+        plant: Option<PlantKind>,
+        /// Fixed overrides applied to every run.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        /// Seed of the sweep (each run's seed derives from it).
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Re-plot a run from DIR/timeseries.csv (and DIR/summary.json for the window).
     Plot { dir: PathBuf },
     /// Write the MuJoCo model of a scenario's plant (`qsls.xml`) and a scene that includes it
@@ -102,6 +124,44 @@ fn main() -> ExitCode {
                 ExitCode::FAILURE
             }
         },
+        Cmd::Sweep {
+            scenario: which,
+            runs,
+            varies,
+            controller,
+            plant,
+            mut sets,
+            seed,
+            out,
+        } => {
+            if let Some(p) = plant {
+                sets.push(format!("plant.kind=\"{}\"", p.name()));
+            }
+            if let Some(c) = controller {
+                sets.push(format!("controller.kind=\"{}\"", c.name()));
+            }
+            match qsls::sweep::sweep(&which, runs, &varies, &sets, seed, true) {
+                Ok(s) => {
+                    let dir =
+                        out.unwrap_or_else(|| PathBuf::from("out").join(format!("sweep-{which}")));
+                    if let Err(e) = qsls::sweep::write(&dir, &s) {
+                        eprintln!("error: cannot write {}: {e}", dir.display());
+                        return ExitCode::FAILURE;
+                    }
+                    print!("{}", qsls::sweep::summary_table(&s));
+                    println!(
+                        "-> {}/sweep.json, {}/histogram.png",
+                        dir.display(),
+                        dir.display()
+                    );
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(BAD_INPUT)
+                }
+            }
+        }
         Cmd::Plot { dir } => {
             let summary: Option<serde_json::Value> =
                 std::fs::read_to_string(dir.join("summary.json"))
