@@ -84,6 +84,9 @@ pub enum ControllerKind {
     Nominal,
     /// The UDE law with the paper's printed derivative definition (design.md §8: unstable).
     UdePaper,
+    /// The UDE law with `Ḟ_xd`, `ω̇_d`, `ṙ_d` numerically differentiated, as [29] does
+    /// (backward differences low-passed at `controller.options.numdiff_cutoff_hz`).
+    UdeNumdiff,
 }
 
 impl ControllerKind {
@@ -92,6 +95,7 @@ impl ControllerKind {
             ControllerKind::Ude => "ude",
             ControllerKind::Nominal => "nominal",
             ControllerKind::UdePaper => "ude-paper",
+            ControllerKind::UdeNumdiff => "ude-numdiff",
         }
     }
 }
@@ -99,8 +103,9 @@ impl ControllerKind {
 impl std::str::FromStr for ControllerKind {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
-        serde_json::from_value(Value::String(s.to_string()))
-            .map_err(|_| format!("unknown controller '{s}' (known: ude, nominal, ude-paper)"))
+        serde_json::from_value(Value::String(s.to_string())).map_err(|_| {
+            format!("unknown controller '{s}' (known: ude, nominal, ude-paper, ude-numdiff)")
+        })
     }
 }
 
@@ -418,6 +423,9 @@ impl Scenario {
             ControllerKind::Nominal => (p.gains.k_l, p.gains.k_c) = (0.0, 0.0),
             ControllerKind::UdePaper => {
                 p.options.derivatives = controller::DerivativeModel::PaperNominal
+            }
+            ControllerKind::UdeNumdiff => {
+                p.options.derivatives = controller::DerivativeModel::Numerical
             }
         }
         p

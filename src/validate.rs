@@ -32,7 +32,11 @@ pub struct Row {
 }
 
 /// Baselines `--compare` flies.
-pub const BASELINES: [ControllerKind; 2] = [ControllerKind::Nominal, ControllerKind::UdePaper];
+pub const BASELINES: [ControllerKind; 3] = [
+    ControllerKind::Nominal,
+    ControllerKind::UdeNumdiff,
+    ControllerKind::UdePaper,
+];
 
 /// Why a run is in the batch.
 #[derive(Clone, Copy, Debug, PartialEq)]

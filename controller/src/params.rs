@@ -128,14 +128,31 @@ pub enum DerivativeModel {
     /// The paper's definition: nominal part with estimation errors zero (`ė_v = -w`, `Δ̂`
     /// frozen). Unstable at the paper's gains; kept to show it.
     PaperNominal,
+    /// `Ḟ_xd`, `ω̇_d`, `ṙ_d` by numerically differentiating the sampled signals, as the paper
+    /// says [29] does: a backward difference per sample, low-passed at
+    /// `LawOptions::numdiff_cutoff_hz`. The baseline `ude-numdiff`.
+    Numerical,
 }
 
 /// Variants of the law that the paper's text leaves open or prints differently.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LawOptions {
     pub cable_feedforward: CableFeedforward,
     pub derivatives: DerivativeModel,
+    /// Cut-off of the first-order low-pass on each numerical derivative [Hz] (with
+    /// `derivatives = numerical`). Default 20.
+    pub numdiff_cutoff_hz: f64,
+}
+
+impl Default for LawOptions {
+    fn default() -> Self {
+        LawOptions {
+            cable_feedforward: CableFeedforward::Unit,
+            derivatives: DerivativeModel::ClosedLoop,
+            numdiff_cutoff_hz: 20.0,
+        }
+    }
 }
 
 /// Everything the UDE controller is configured with.

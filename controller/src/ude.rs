@@ -188,11 +188,46 @@ impl UdeFilters {
     }
 }
 
+/// Low-passed backward differences of `F_xd`, `ω_d`, `r_d` (the ude-numdiff baseline).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NumericalDerivatives {
+    /// Time of the previous sample [s].
+    pub t: f64,
+    /// Previous samples and current filtered rates of `F_xd` [N], `ω_d` [rad/s], `r_d`.
+    pub values: [Vector3<f64>; 3],
+    pub rates: [Vector3<f64>; 3],
+}
+
+impl NumericalDerivatives {
+    /// The filtered rate of signal `i` with the new sample `v` at `t` (zero on the first).
+    fn rate(
+        prev: &Option<Self>,
+        next: &mut Self,
+        i: usize,
+        t: f64,
+        v: Vector3<f64>,
+        cutoff_hz: f64,
+    ) -> Vector3<f64> {
+        next.values[i] = v;
+        next.rates[i] = match prev {
+            Some(p) if t > p.t => {
+                let h = t - p.t;
+                let alpha = -(-2.0 * std::f64::consts::PI * cutoff_hz * h).exp_m1();
+                p.rates[i] + ((v - p.values[i]) / h - p.rates[i]) * alpha
+            }
+            Some(p) => p.rates[i],
+            None => Vector3::zeros(),
+        };
+        next.rates[i]
+    }
+}
+
 /// The UDE controller: the law of Sec. IV with both estimators, exact derivatives.
 #[derive(Clone, Debug)]
 pub struct UdeController {
     pub params: UdeParams,
     filters: Option<UdeFilters>,
+    numerical: Option<NumericalDerivatives>,
 }
 
 /// Cable direction and angular velocity from measured positions and velocities, eq (2),
@@ -213,6 +248,7 @@ impl UdeController {
         UdeController {
             params,
             filters: None,
+            numerical: None,
         }
     }
 
@@ -251,7 +287,13 @@ impl UdeController {
     }
 
     /// Cable and thrust-direction loops (Sec. IV-B, IV-C) on jets, given the load loop's output.
-    fn cable_law(&self, x: &StateJets, load: &LoadJets, passes: usize) -> LawJets {
+    fn cable_law(
+        &self,
+        x: &StateJets,
+        load: &LoadJets,
+        passes: usize,
+        omega_d_rate: Option<&mut dyn FnMut(&Vector3<f64>) -> Vector3<f64>>,
+    ) -> LawJets {
         let p = &self.params;
         let (k, m) = (&p.gains, &p.model);
         let LoadJets {
@@ -269,7 +311,12 @@ impl UdeController {
             CableFeedforward::Unit => 1.0,
             CableFeedforward::KN => k.k_n,
         };
-        let big_w = x.n.d().cross(&dw) - x.n.cross(&omega_d.d()) + n_d * c_ff + e_omega * k.k_omega;
+        // ω̇_d: along the model (jets), or numerically differentiated (the ude-numdiff baseline)
+        let omega_d_dot = match omega_d_rate {
+            Some(rate) => V::value_only(rate(&omega_d.value())),
+            None => omega_d.d(),
+        };
+        let big_w = x.n.d().cross(&dw) - x.n.cross(&omega_d_dot) + n_d * c_ff + e_omega * k.k_omega;
         // Cable UDE: Δ̂_C = k_C (S(n)ω + ϖ_C);  τ_x = W + Δ̂_C.
         let mut delta_c = (x.n.cross(&x.omega) + x.varpi_c) * k.k_c;
         if p.options.derivatives == DerivativeModel::PaperNominal {
@@ -304,7 +351,7 @@ impl UdeController {
         let p = &self.params;
         let (k, m) = (&p.gains, &p.model);
         let e_v_dot = match p.options.derivatives {
-            DerivativeModel::ClosedLoop => {
+            DerivativeModel::ClosedLoop | DerivativeModel::Numerical => {
                 (x.n.mul_scalar(&load.t_x) * (1.0 / m.m_l) - rf.a).add_const(e3() * m.g)
             }
             DerivativeModel::PaperNominal => -load.w,
@@ -322,7 +369,7 @@ impl UdeController {
         let p = &self.params;
         let (k, m) = (&p.gains, &p.model);
         let omega_dot = match p.options.derivatives {
-            DerivativeModel::ClosedLoop => {
+            DerivativeModel::ClosedLoop | DerivativeModel::Numerical => {
                 let a_c = if law.f_x.len > 0 {
                     let f_x = law.f_x.value();
                     V::constant(-x.n.value().cross(&project_out(r, &f_x)) / (m.m_q * m.ell))
@@ -374,7 +421,7 @@ impl UdeController {
                 }
                 (x.e_p, x.e_v, x.varpi_l) = (e_p, e_v, varpi_l);
             };
-            let law = self.cable_law(&x, &load, passes);
+            let law = self.cable_law(&x, &load, passes, None);
             if (law.r_d.len >= 2 && law.f_xd.len >= LEN_LOAD) || passes >= MAX_PASSES {
                 return law;
             }
@@ -385,6 +432,45 @@ impl UdeController {
                 x.n = V::integrate(x0.n, &x.omega.cross(&x.n), LEN_N);
             }
         }
+    }
+
+    /// The law with `Ḟ_xd`, `ω̇_d`, `ṙ_d` differentiated numerically from their samples (the
+    /// ude-numdiff baseline); the same law functions, values only. Returns the new differentiator.
+    fn evaluate_numerical(
+        &self,
+        x0: &ModelState,
+        reference: &TrajectoryPoint,
+        t: f64,
+    ) -> (LawJets, NumericalDerivatives) {
+        let rf = RefJets::new(reference);
+        let value = V::value_only;
+        let x = StateJets {
+            e_p: value(x0.e_p),
+            e_v: value(x0.e_v),
+            // ṅ = S(ω) n is measured
+            n: V::integrate(x0.n, &value(x0.omega.cross(&x0.n)), LEN_N),
+            omega: value(x0.omega),
+            varpi_l: value(x0.varpi_l),
+            varpi_c: value(x0.varpi_c),
+        };
+        let cutoff = self.params.options.numdiff_cutoff_hz;
+        let prev = self.numerical;
+        let mut next = NumericalDerivatives {
+            t,
+            values: [Vector3::zeros(); 3],
+            rates: [Vector3::zeros(); 3],
+        };
+        let mut load = self.load_law(&x, &rf);
+        let f_xd = load.f_xd.value();
+        let f_xd_dot = NumericalDerivatives::rate(&prev, &mut next, 0, t, f_xd, cutoff);
+        load.f_xd = V::from_derivs(&[f_xd, f_xd_dot]);
+        let mut omega_d_rate =
+            |w: &Vector3<f64>| NumericalDerivatives::rate(&prev, &mut next, 1, t, *w, cutoff);
+        let mut law = self.cable_law(&x, &load, 1, Some(&mut omega_d_rate));
+        let r_d = law.r_d.value();
+        let r_d_dot = NumericalDerivatives::rate(&prev, &mut next, 2, t, r_d, cutoff);
+        law.r_d = V::from_derivs(&[r_d, r_d_dot]);
+        (law, next)
     }
 
     /// (6) and (21): thrust and body rates from the law's `F_x` and `r_d`.
@@ -464,7 +550,12 @@ impl Controller for UdeController {
         };
         let x = Self::model_state(m, reference, &filters, k.k_l, k.k_c)?;
         let r = m.attitude * e3();
-        let law = self.evaluate(&x, reference, &r);
+        let (law, numerical) = if self.params.options.derivatives == DerivativeModel::Numerical {
+            let (law, nd) = self.evaluate_numerical(&x, reference, t);
+            (law, Some(nd))
+        } else {
+            (self.evaluate(&x, reference, &r), None)
+        };
         let command = self.command(&law, &m.attitude);
         if !(law.f_xd.value().norm() > 0.0) {
             return Err(ControlError::Singular("‖F_xd‖ = 0"));
@@ -482,6 +573,7 @@ impl Controller for UdeController {
         next.a_l = law.f_xd.value() / model.m_l + e3() * model.g;
         next.a_c = omega.cross(&n).cross(&omega) - project_out(&n, &tau_x);
         self.filters = Some(next);
+        self.numerical = numerical;
         let diagnostics = Diagnostics {
             e_p: x.e_p,
             e_v: x.e_v,
@@ -506,6 +598,7 @@ impl Controller for UdeController {
 
     fn reset(&mut self) {
         self.filters = None;
+        self.numerical = None;
     }
 
     fn name(&self) -> &'static str {

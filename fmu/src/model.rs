@@ -217,6 +217,7 @@ impl Model {
                 } else {
                     CableFeedforward::Unit
                 },
+                ..LawOptions::default()
             },
             yaw_d: val(ix.yaw_d),
         }
