@@ -297,10 +297,6 @@ impl RigidPlant {
         self.t += h;
         self.last_tension = self.tension;
     }
-
-    pub fn set_timestep(&mut self, h: f64) {
-        self.timestep = h;
-    }
 }
 
 impl Plant for RigidPlant {
