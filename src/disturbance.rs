@@ -238,13 +238,13 @@ impl Disturbances {
         v_quad: &Vector3<f64>,
     ) -> (Vector3<f64>, Vector3<f64>) {
         let w = self.wind_at(t);
+        if w == Vector3::zeros() {
+            return (Vector3::zeros(), Vector3::zeros());
+        }
         let f = |k: f64, v: &Vector3<f64>| {
             let rel = w - v;
             rel * (k * rel.norm())
         };
-        if w == Vector3::zeros() {
-            return (Vector3::zeros(), Vector3::zeros());
-        }
         (
             f(self.cfg.drag_load_kg_m, v_load),
             f(self.cfg.drag_quad_kg_m, v_quad),

@@ -193,22 +193,23 @@ impl ClosedLoop<'_> {
                 break;
             }
             if i < n_steps {
-                let mut sample_n = Vector3::zeros();
+                // the cable direction at the start of the step: the state just measured
+                let sample_n = (m.quad_position - m.load_position).normalize();
                 for k in 0..substeps {
                     let ts = t + k as f64 * cfg.plant_dt_s;
                     let mut forces = self.disturbances.forces(ts, cfg.plant_dt_s);
-                    let now = self.plant.measurement();
-                    let (drag_l, drag_q) =
-                        self.disturbances
-                            .drag(ts, &now.load_velocity, &now.quad_velocity);
-                    forces.load += drag_l;
-                    forces.quad += drag_q;
+                    // wind drag needs the velocities now; ask the plant only while wind blows
+                    if self.disturbances.wind_at(ts) != Vector3::zeros() {
+                        let now = self.plant.measurement();
+                        let (drag_l, drag_q) =
+                            self.disturbances
+                                .drag(ts, &now.load_velocity, &now.quad_velocity);
+                        forces.load += drag_l;
+                        forces.quad += drag_q;
+                    }
                     // the mean over the control step (an impulse inside it shows up)
                     sample.forces.load += forces.load / substeps as f64;
                     sample.forces.quad += forces.quad / substeps as f64;
-                    if k == 0 {
-                        sample_n = (now.quad_position - now.load_position).normalize();
-                    }
                     self.plant.step(&out.command, &forces, cfg.plant_dt_s);
                     sample.tension = sample.tension.min(self.plant.tension());
                 }
