@@ -11,7 +11,8 @@ use crate::sensing::{SensingConfig, Sensor};
 use controller::math::exp_so3;
 use controller::trajectory::{ConstantSpeed, FigureEight, Hover, Line, Viviani};
 use controller::{
-    Controller, Gains, LawOptions, ModelParams, Trajectory, UdeController, UdeParams,
+    Controller, Gains, GeometricController, GeometricGains, GeometricParams, LawOptions,
+    ModelParams, Trajectory, UdeController, UdeParams,
 };
 use mujoco_plant::{Airframe, MujocoPlant, RateLoopParams, RigidState, VehicleParams};
 use nalgebra::Vector3;
@@ -87,6 +88,9 @@ pub enum ControllerKind {
     /// The UDE law with `Ḟ_xd`, `ω̇_d`, `ṙ_d` numerically differentiated, as [29] does
     /// (backward differences low-passed at `controller.options.numdiff_cutoff_hz`).
     UdeNumdiff,
+    /// The geometric controller of Sreenath, Lee and Kumar (CDC 2013), gains in
+    /// `controller.geometric`.
+    Geometric,
 }
 
 impl ControllerKind {
@@ -96,6 +100,7 @@ impl ControllerKind {
             ControllerKind::Nominal => "nominal",
             ControllerKind::UdePaper => "ude-paper",
             ControllerKind::UdeNumdiff => "ude-numdiff",
+            ControllerKind::Geometric => "geometric",
         }
     }
 }
@@ -104,7 +109,9 @@ impl std::str::FromStr for ControllerKind {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
         serde_json::from_value(Value::String(s.to_string())).map_err(|_| {
-            format!("unknown controller '{s}' (known: ude, nominal, ude-paper, ude-numdiff)")
+            format!(
+                "unknown controller '{s}' (known: ude, nominal, ude-paper, ude-numdiff, geometric)"
+            )
         })
     }
 }
@@ -118,6 +125,8 @@ pub struct ControllerConfig {
     pub model: ModelParams,
     pub gains: Gains,
     pub options: LawOptions,
+    /// Gains of the `geometric` baseline (the UDE law's `gains` do not apply to it).
+    pub geometric: GeometricGains,
     /// `ψ_d` [rad].
     pub yaw_d: f64,
 }
@@ -377,6 +386,9 @@ impl Scenario {
             .gains
             .validate()
             .map_err(|e| format!("controller.gains: {e}"))?;
+        self.geometric_params()
+            .validate()
+            .map_err(|e| format!("controller.geometric: {e}"))?;
         self.disturbance.validate()?;
         self.sensing.validate()?;
         let finite3 = |v: &[f64; 3]| v.iter().all(|x| x.is_finite());
@@ -427,8 +439,19 @@ impl Scenario {
             ControllerKind::UdeNumdiff => {
                 p.options.derivatives = controller::DerivativeModel::Numerical
             }
+            ControllerKind::Geometric => {}
         }
         p
+    }
+
+    /// The geometric baseline's parameters.
+    pub fn geometric_params(&self) -> GeometricParams {
+        let c = &self.controller;
+        GeometricParams {
+            model: c.model,
+            gains: c.geometric,
+            yaw_d: c.yaw_d,
+        }
     }
 
     pub fn run_config(&self) -> RunConfig {
@@ -478,8 +501,13 @@ impl Scenario {
     }
 
     pub fn build_controller(&self) -> Box<dyn Controller> {
-        // every kind so far is the UDE law with parameters changed (see `ude_params`)
-        Box::new(UdeController::new(self.ude_params()))
+        match self.controller.kind {
+            ControllerKind::Geometric => {
+                Box::new(GeometricController::new(self.geometric_params()))
+            }
+            // every other kind is the UDE law with parameters changed (see `ude_params`)
+            _ => Box::new(UdeController::new(self.ude_params())),
+        }
     }
 
     /// Run the scenario in memory (an error if the plant cannot be built).

@@ -32,10 +32,11 @@ pub struct Row {
 }
 
 /// Baselines `--compare` flies.
-pub const BASELINES: [ControllerKind; 3] = [
+pub const BASELINES: [ControllerKind; 4] = [
     ControllerKind::Nominal,
     ControllerKind::UdeNumdiff,
     ControllerKind::UdePaper,
+    ControllerKind::Geometric,
 ];
 
 /// Why a run is in the batch.
