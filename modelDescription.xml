@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QslsUdeController" guid="{beaeefc8-e825-5a94-e70d-2a6f0e45f872}" description="UDE-based robust controller for a quadrotor with a cable-slung load: measured load and quadrotor states in, thrust and body-rate command out" generationTool="qsls-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="QslsUdeController" guid="{bd3a1f6a-44a1-b23f-de1f-6b651f420dbb}" description="UDE-based robust controller for a quadrotor with a cable-slung load: measured load and quadrotor states in, thrust and body-rate command out" generationTool="qsls-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="QslsUdeController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -12,6 +12,9 @@
     <Unit name="s"><BaseUnit s="1"/></Unit>
     <Unit name="1/s"><BaseUnit s="-1"/></Unit>
     <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
+    <Unit name="N/m"><BaseUnit kg="1" s="-2"/></Unit>
+    <Unit name="N.s/m"><BaseUnit kg="1" s="-1"/></Unit>
+    <Unit name="N.s"><BaseUnit kg="1" m="1" s="-1"/></Unit>
     <Unit name="rad"><BaseUnit rad="1"/></Unit>
     <Unit name="rad/s"><BaseUnit s="-1" rad="1"/></Unit>
     <Unit name="rad/s2"><BaseUnit s="-2" rad="1"/></Unit>
@@ -261,6 +264,24 @@
     </ScalarVariable>
     <!-- index 79 --><ScalarVariable name="options.cable_feedforward" valueReference="78" causality="parameter" variability="fixed" initial="exact" description="Coefficient of n_d in W: 0: 1 as (17) implies; 1: k_n as (20) prints">
       <Integer start="0" min="0" max="1"/>
+    </ScalarVariable>
+    <!-- index 80 --><ScalarVariable name="controller.law" valueReference="79" causality="parameter" variability="fixed" initial="exact" description="0: the UDE law (gains.*, options.*); 1: the geometric baseline of Sreenath, Lee and Kumar, CDC 2013 (geometric.*)">
+      <Integer start="0" min="0" max="1"/>
+    </ScalarVariable>
+    <!-- index 81 --><ScalarVariable name="geometric.k_x" valueReference="80" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: load position gain k_x">
+      <Real unit="N/m" start="0.52" min="0.0"/>
+    </ScalarVariable>
+    <!-- index 82 --><ScalarVariable name="geometric.k_v" valueReference="81" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: load velocity gain k_v">
+      <Real unit="N.s/m" start="0.52" min="0.0"/>
+    </ScalarVariable>
+    <!-- index 83 --><ScalarVariable name="geometric.k_q" valueReference="82" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: cable direction gain k_q">
+      <Real unit="N" start="8.064" min="0.0"/>
+    </ScalarVariable>
+    <!-- index 84 --><ScalarVariable name="geometric.k_omega" valueReference="83" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: cable rate gain k_omega">
+      <Real unit="N.s" start="2.016" min="0.0"/>
+    </ScalarVariable>
+    <!-- index 85 --><ScalarVariable name="geometric.k_r" valueReference="84" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: attitude gain k_R of the body-rate command">
+      <Real unit="1/s" start="10.0" min="0.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -1,7 +1,10 @@
 //! Criterion benchmarks: one controller update, one plant step, a whole 60 s `sim-lissajous`.
 
 use controller::trajectory::{ConstantSpeed, Viviani};
-use controller::{Controller, ModelParams, Trajectory, UdeController, UdeParams};
+use controller::{
+    Controller, GeometricController, GeometricParams, ModelParams, Trajectory, UdeController,
+    UdeParams,
+};
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::Vector3;
 use qsls::plant::analytic::{InitialState, PaperPlant};
@@ -21,6 +24,18 @@ fn controller_update(c: &mut Criterion) {
         b.iter(|| {
             t += 1e-3;
             black_box(ctl.update(t, black_box(&m), black_box(&reference)).unwrap())
+        })
+    });
+    let mut geometric = GeometricController::new(GeometricParams::default());
+    let mut tg = 0.0;
+    c.bench_function("geometric_controller_update", |b| {
+        b.iter(|| {
+            tg += 1e-3;
+            black_box(
+                geometric
+                    .update(tg, black_box(&m), black_box(&reference))
+                    .unwrap(),
+            )
         })
     });
     c.bench_function("trajectory_sample_lissajous", |b| {

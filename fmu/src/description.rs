@@ -189,7 +189,9 @@ pub fn documentation_html() -> String {
     h += "<p>The UDE-based backstepping controller of the qsls project for a quadrotor carrying a point-mass load on a cable. \
 Connect the measured load and quadrotor states (positions, velocities, attitude quaternion [w, x, y, z], \
 in the inertial frame with e3 pointing <b>down</b>) to the inputs; apply <code>command.thrust</code> (along -R e3) \
-and <code>command.body_rates</code> (body frame) to your quadrotor's rate controller.</p>\n";
+and <code>command.body_rates</code> (body frame) to your quadrotor's rate controller. \
+<code>controller.law</code> = 1 runs the geometric baseline (Sreenath, Lee and Kumar, CDC 2013) instead, \
+with its gains <code>geometric.*</code>.</p>\n";
     h += "<h2>Semantics</h2><ul>\
 <li><code>fmi2DoStep(t, h)</code> samples the inputs set at <i>t</i> on every point of the grid startTime + k&middot;<code>control.period</code> in [t, t+h) and updates the law there; the outputs are the command of the last sample. With h = control.period this is the usual sample-and-hold controller; any h is allowed.</li>\
 <li>After <code>fmi2ExitInitializationMode</code> the outputs already hold the command for the initial inputs.</li>\

@@ -4,7 +4,8 @@
 use crate::variables::{Causality, Index, Kind, Variability, Variables, variables};
 use controller::trajectory::{ConstantSpeed, FigureEight, Hover, Line, Viviani, feasibility_p};
 use controller::{
-    CableFeedforward, Controller, DerivativeModel, Gains, LawOptions, Measurement, ModelParams,
+    CableFeedforward, ControlError, ControlOutput, Controller, DerivativeModel, Gains,
+    GeometricController, GeometricGains, GeometricParams, LawOptions, Measurement, ModelParams,
     Trajectory, TrajectoryPoint, UdeController, UdeParams,
 };
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
@@ -50,6 +51,42 @@ impl Builtin {
     }
 }
 
+/// The law the FMU runs (`controller.law`). One implementation of each law serves the
+/// simulators and the FMU; this only chooses between them.
+#[derive(Clone, Debug)]
+pub enum Law {
+    Ude(UdeController),
+    Geometric(GeometricController),
+}
+
+impl Law {
+    fn update(
+        &mut self,
+        t: f64,
+        m: &Measurement,
+        r: &TrajectoryPoint,
+    ) -> Result<ControlOutput, ControlError> {
+        match self {
+            Law::Ude(c) => c.update(t, m, r),
+            Law::Geometric(c) => c.update(t, m, r),
+        }
+    }
+    /// The masses and cable length the law believes.
+    pub fn model(&self) -> &ModelParams {
+        match self {
+            Law::Ude(c) => &c.params.model,
+            Law::Geometric(c) => &c.params.model,
+        }
+    }
+    /// The UDE filter states (the only state a law carries between samples).
+    pub fn filters(&self) -> Option<&controller::ude::UdeFilters> {
+        match self {
+            Law::Ude(c) => c.filters(),
+            Law::Geometric(_) => None,
+        }
+    }
+}
+
 /// How close (in control periods) a step's end may come to a grid point and still leave it
 /// to the next step.
 pub const GRID_TOLERANCE: f64 = 1e-6;
@@ -75,7 +112,7 @@ pub struct Model {
     pub vars: Variables,
     /// Value of each variable, by value reference (Integers stored exactly as f64).
     pub values: Vec<f64>,
-    pub controller: UdeController,
+    pub controller: Law,
     builtin: Option<Builtin>,
     /// `startTime` [s].
     pub t0: f64,
@@ -99,7 +136,7 @@ impl Model {
         Model {
             vars,
             values,
-            controller: UdeController::new(UdeParams::default()),
+            controller: Law::Ude(UdeController::new(UdeParams::default())),
             builtin: None,
             t0: 0.0,
             time: 0.0,
@@ -174,14 +211,26 @@ impl Model {
             tunable |= self.vars.list[vr as usize].variability == Variability::Tunable;
         }
         if tunable && self.builtin.is_some() {
-            let (gains, yaw_d) = (self.gains(), self.values[self.ix().yaw_d]);
-            self.controller.params.gains = gains;
-            self.controller.params.yaw_d = yaw_d;
+            let yaw_d = self.values[self.ix().yaw_d];
+            match &mut self.controller {
+                Law::Ude(c) => {
+                    c.params.gains = Self::gains_of(&self.values, &self.vars.index);
+                    c.params.yaw_d = yaw_d;
+                }
+                Law::Geometric(c) => {
+                    c.params.gains = Self::geometric_gains_of(&self.values, &self.vars.index);
+                    c.params.yaw_d = yaw_d;
+                }
+            }
         }
     }
 
     fn gains(&self) -> Gains {
-        let g = self.ix().gains.map(|vr| self.values[vr]);
+        Self::gains_of(&self.values, self.ix())
+    }
+
+    fn gains_of(values: &[f64], ix: &Index) -> Gains {
+        let g = ix.gains.map(|vr| values[vr]);
         Gains {
             k_p: g[0],
             k_2: g[1],
@@ -194,7 +243,32 @@ impl Model {
         }
     }
 
-    /// The controller's parameters from the variables.
+    fn geometric_gains_of(values: &[f64], ix: &Index) -> GeometricGains {
+        let g = ix.geometric_gains.map(|vr| values[vr]);
+        GeometricGains {
+            k_x: g[0],
+            k_v: g[1],
+            k_q: g[2],
+            k_omega: g[3],
+            k_r: g[4],
+        }
+    }
+
+    /// The law chosen by `controller.law`, built from the variables, with no state.
+    fn build_law(&self) -> Law {
+        let p = self.ude_params();
+        if self.values[self.ix().law] == 1.0 {
+            Law::Geometric(GeometricController::new(GeometricParams {
+                model: p.model,
+                gains: Self::geometric_gains_of(&self.values, self.ix()),
+                yaw_d: p.yaw_d,
+            }))
+        } else {
+            Law::Ude(UdeController::new(p))
+        }
+    }
+
+    /// The UDE law's parameters from the variables (the model and yaw also serve the geometric law).
     pub fn ude_params(&self) -> UdeParams {
         let ix = self.ix();
         let val = |vr: usize| self.values[vr];
@@ -240,7 +314,7 @@ impl Model {
 
     /// Freeze the fixed parameters and compute the initial outputs from the current inputs.
     pub fn initialize(&mut self, t0: f64) -> Result<(), String> {
-        self.controller = UdeController::new(self.ude_params());
+        self.controller = self.build_law();
         self.builtin = Some(self.build_builtin());
         self.t0 = t0;
         self.time = t0;
@@ -260,8 +334,10 @@ impl Model {
 
     /// Restore the derived objects after the values were replaced (FMU state restore).
     pub fn rebuild(&mut self, initialized: bool, filters: Option<controller::ude::UdeFilters>) {
-        self.controller = UdeController::new(self.ude_params());
-        self.controller.set_filters(filters);
+        self.controller = self.build_law();
+        if let Law::Ude(c) = &mut self.controller {
+            c.set_filters(filters);
+        }
         self.builtin = if initialized {
             Some(self.build_builtin())
         } else {
@@ -313,7 +389,7 @@ impl Model {
         self.put3(ix.delta_c_hat, d.delta_c_hat);
         self.put3(ix.n_d, d.n_d);
         self.values[ix.t_x] = d.t_x;
-        let p = feasibility_p(&reference, &self.controller.params.model);
+        let p = feasibility_p(&reference, self.controller.model());
         self.values[ix.max_feasibility_p] = self.values[ix.max_feasibility_p].max(p);
         self.values[ix.samples] += 1.0;
         Ok(())

@@ -62,6 +62,9 @@ pub const UNITS: &[(&str, [i32; 4])] = &[
     ("s", [0, 0, 1, 0]),
     ("1/s", [0, 0, -1, 0]),
     ("N", [1, 1, -2, 0]),
+    ("N/m", [1, 0, -2, 0]),
+    ("N.s/m", [1, 0, -1, 0]),
+    ("N.s", [1, 1, -1, 0]),
     ("rad", [0, 0, 0, 1]),
     ("rad/s", [0, 0, -1, 1]),
     ("rad/s2", [0, 0, -2, 1]),
@@ -105,6 +108,10 @@ pub struct Index {
     pub trajectory_velocity: [usize; 3],
     pub option_derivatives: usize,
     pub option_cable_feedforward: usize,
+    /// 0: the UDE law; 1: the geometric baseline.
+    pub law: usize,
+    /// k_x, k_v, k_q, k_omega, k_r of the geometric baseline
+    pub geometric_gains: [usize; 5],
 }
 
 /// The table and its index.
@@ -474,6 +481,47 @@ pub fn variables() -> Variables {
         0,
         "Coefficient of n_d in W: 0: 1 as (17) implies; 1: k_n as (20) prints",
     );
+    let law = b.choice(
+        "controller.law",
+        1,
+        0,
+        "0: the UDE law (gains.*, options.*); 1: the geometric baseline of Sreenath, Lee and Kumar, CDC 2013 (geometric.*)",
+    );
+    let g0 = controller::GeometricGains::default();
+    let geometric_names = [
+        (
+            "geometric.k_x",
+            "N/m",
+            g0.k_x,
+            "Geometric baseline: load position gain k_x",
+        ),
+        (
+            "geometric.k_v",
+            "N.s/m",
+            g0.k_v,
+            "Geometric baseline: load velocity gain k_v",
+        ),
+        (
+            "geometric.k_q",
+            "N",
+            g0.k_q,
+            "Geometric baseline: cable direction gain k_q",
+        ),
+        (
+            "geometric.k_omega",
+            "N.s",
+            g0.k_omega,
+            "Geometric baseline: cable rate gain k_omega",
+        ),
+        (
+            "geometric.k_r",
+            "1/s",
+            g0.k_r,
+            "Geometric baseline: attitude gain k_R of the body-rate command",
+        ),
+    ];
+    let geometric_gains =
+        geometric_names.map(|(n, unit, start, d)| b.non_negative(n, Tunable, unit, start, d));
     let index = Index {
         load_position,
         load_velocity,
@@ -505,6 +553,8 @@ pub fn variables() -> Variables {
         trajectory_velocity,
         option_derivatives,
         option_cable_feedforward,
+        law,
+        geometric_gains,
     };
     Variables {
         list: b.list,

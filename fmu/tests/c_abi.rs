@@ -1,7 +1,9 @@
 //! The built FMU library through its C ABI (loaded with libloading, as an importer does).
 //! `make test` builds it first; so does `cargo build --release -p qsls-fmu`.
 
-use controller::{Controller, ModelParams, UdeController, UdeParams};
+use controller::{
+    Controller, GeometricController, GeometricParams, ModelParams, UdeController, UdeParams,
+};
 use qsls::disturbance::{DisturbanceConfig, Disturbances};
 use qsls::plant::Plant;
 use qsls::plant::analytic::{InitialState, PaperPlant};
@@ -109,9 +111,14 @@ impl Rig {
         }
     }
     fn start(&self, inst: &HostInstance) {
+        self.start_with_law(inst, 0);
+    }
+    /// Start with `controller.law` = `law` (0 UDE, 1 geometric).
+    fn start_with_law(&self, inst: &HostInstance, law: i32) {
         let s = unsafe {
             let mut s = (inst.lib.setup_experiment)(inst.c, 0, 0.0, 0.0, 0, 0.0);
             s = s.max((inst.lib.enter_initialization_mode)(inst.c));
+            s = s.max((inst.lib.set_integer)(inst.c, &(ix().law as u32), 1, &law));
             s = s.max(set_inputs(inst, &self.plant.measurement()));
             s.max((inst.lib.exit_initialization_mode)(inst.c))
         };
@@ -135,12 +142,22 @@ impl Rig {
 
 #[test]
 fn closed_loop_through_the_c_abi_is_bit_identical_to_the_in_process_controller() {
+    closed_loop_matches_in_process(0, &mut UdeController::new(UdeParams::default()));
+}
+
+#[test]
+fn geometric_law_through_the_c_abi_is_bit_identical_to_the_in_process_controller() {
+    closed_loop_matches_in_process(1, &mut GeometricController::new(GeometricParams::default()));
+}
+
+/// 20 s of the FMU (with `controller.law` = `law`) flying the analytic plant with disturbances,
+/// against `ctl` in process on a second copy of the same plant.
+fn closed_loop_matches_in_process(law: i32, ctl: &mut dyn Controller) {
     let lib = lib();
     let inst = HostInstance::new(&lib, "a", &guid(), false).unwrap();
     let mut rig = Rig::new(1);
-    rig.start(&inst);
+    rig.start_with_law(&inst, law);
     // In process: the same controller type, the same plant and disturbances.
-    let mut ctl = UdeController::new(UdeParams::default());
     let traj = qsls::scenario::TrajectoryConfig::Lissajous {
         v_d: 0.5,
         offset: [0.0; 3],

@@ -150,8 +150,9 @@ class Brownian:
         self.d_q = self.d_q * self.decay + u_q * (1 - self.decay)
 
 
-def fly(fmu_path, tmp_path, seconds, disturbance_seed=None):
-    """The FMU (FMU2Slave) flying the numpy plant on the Lissajous at 0.5 m/s, at 1 kHz."""
+def fly(fmu_path, tmp_path, seconds, disturbance_seed=None, law=0):
+    """The FMU (FMU2Slave) flying the numpy plant on the Lissajous at 0.5 m/s, at 1 kHz,
+    with `controller.law` = `law` (0 UDE, 1 geometric)."""
     md, vr = vrs(fmu_path)
     unzipdir = extract(fmu_path, str(tmp_path / "unzipped"))
     fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier=md.coSimulation.modelIdentifier,
@@ -159,6 +160,7 @@ def fly(fmu_path, tmp_path, seconds, disturbance_seed=None):
     fmu.instantiate()
     fmu.setupExperiment(startTime=0.0)
     fmu.enterInitializationMode()
+    fmu.setInteger([vr["controller.law"]], [law])
     names = [f"{b}[{i}]" for b in ["load.position", "load.velocity", "quad.position", "quad.velocity"] for i in (1, 2, 3)]
     names += [f"quad.attitude[{i}]" for i in (1, 2, 3, 4)]
     in_vr = [vr[n] for n in names]
@@ -209,6 +211,17 @@ def test_fmpy_closed_loop_without_disturbance_converges_like_the_rust_run(fmu_pa
     assert ours < 1e-4 and errors[-1, 1] < 1e-3
     assert abs(ours / rust - 1.0) < 0.05
     assert abs(np.linalg.norm(plant.p_q - plant.p_l) - ELL) < 1e-6
+
+
+def test_fmpy_geometric_law_without_disturbance_converges_like_the_rust_run(fmu_path, tmp_path):
+    errors, _ = fly(fmu_path, tmp_path, 60.0, law=1)
+    ours = window_mean(errors, 20.0, 60.0)
+    rust = rust_run("sim-lissajous-nodist", tmp_path, 'controller.kind="geometric"')
+    assert rust["controller"] == "geometric"
+    rust = rust["mean_load_error_m"]
+    print(f"\ngeometric, sim-lissajous-nodist mean load error [20, 60] s: fmpy + numpy plant {ours:.4e} m, Rust runner {rust:.4e} m")
+    assert ours < 1e-4
+    assert abs(ours / rust - 1.0) < 0.05
 
 
 def test_fmpy_closed_loop_with_disturbance_is_within_the_papers_error(fmu_path, tmp_path):
