@@ -3,9 +3,9 @@
 use qsls::validate::validate;
 
 #[test]
-fn validation_holds_the_papers_experimental_results_and_writes_the_report() {
+fn validation_holds_the_papers_experimental_results_and_comparison_and_writes_the_report() {
     let dir = std::env::temp_dir().join(format!("qsls-validate-{}", std::process::id()));
-    let report = validate(&dir, None, None, false, false).expect("validation runs");
+    let report = validate(&dir, None, None, true, false).expect("validation runs");
     assert!(report.all_ran(), "a scenario diverged");
     let row = |name: &str| {
         report
@@ -43,10 +43,32 @@ fn validation_holds_the_papers_experimental_results_and_writes_the_report() {
             assert!(c.passed, "{name}: {} failed ({})", c.name, c.detail);
         }
     }
+    // --compare: every baseline on every scenario, and the paper's comparative claim on its
+    // experiment: the UDE's error is below each baseline's (a divergence counts as worse).
+    for r in &report.rows {
+        let kinds: Vec<&str> = r.compare.iter().map(|(k, _)| k.name()).collect();
+        assert_eq!(kinds, ["nominal", "ude-numdiff", "ude-paper", "geometric"]);
+        for (k, s) in &r.compare {
+            assert_eq!(s.controller, k.name());
+        }
+    }
+    for name in ["exp-lissajous-0.5", "exp-lissajous-1.0"] {
+        let r = row(name);
+        for (k, s) in &r.compare {
+            assert!(
+                s.diverged || s.mean_load_error_m > 3.0 * r.summary.mean_load_error_m,
+                "{name}: {} {} m vs ude {} m",
+                k.name(),
+                s.mean_load_error_m,
+                r.summary.mean_load_error_m
+            );
+        }
+    }
     assert_eq!(row("exp-strikes").checks.len(), 4);
     assert_eq!(row("exp-wind").checks.len(), 6);
     let md = std::fs::read_to_string(dir.join("report.md")).unwrap();
     assert!(md.contains("| exp-wind |") && md.contains("Cross-check"));
+    assert!(md.contains("| geometric |"), "report has no geometric column");
     for name in ["exp-wind", "sim-lissajous"] {
         for p in ["error", "cable", "estimates", "commands", "path"] {
             let f = dir.join(name).join(format!("{p}.png"));
