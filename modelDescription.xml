@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QslsUdeController" guid="{bd3a1f6a-44a1-b23f-de1f-6b651f420dbb}" description="UDE-based robust controller for a quadrotor with a cable-slung load: measured load and quadrotor states in, thrust and body-rate command out" generationTool="qsls-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="QslsUdeController" guid="{d39afa92-cd6d-ddf8-2ed1-1a12eeae04f5}" description="UDE-based robust controller for a quadrotor with a cable-slung load: measured load and quadrotor states in, thrust and body-rate command out" generationTool="qsls-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="QslsUdeController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -15,6 +15,7 @@
     <Unit name="N/m"><BaseUnit kg="1" s="-2"/></Unit>
     <Unit name="N.s/m"><BaseUnit kg="1" s="-1"/></Unit>
     <Unit name="N.s"><BaseUnit kg="1" m="1" s="-1"/></Unit>
+    <Unit name="Hz"><BaseUnit s="-1"/></Unit>
     <Unit name="rad"><BaseUnit rad="1"/></Unit>
     <Unit name="rad/s"><BaseUnit s="-1" rad="1"/></Unit>
     <Unit name="rad/s2"><BaseUnit s="-2" rad="1"/></Unit>
@@ -259,28 +260,31 @@
     <!-- index 77 --><ScalarVariable name="trajectory.velocity[3]" valueReference="76" causality="parameter" variability="fixed" initial="exact" description="Line velocity, inertial frame, e3 down, component 3">
       <Real unit="m/s" start="0.0"/>
     </ScalarVariable>
-    <!-- index 78 --><ScalarVariable name="options.derivatives" valueReference="77" causality="parameter" variability="fixed" initial="exact" description="0: exact derivatives along the closed-loop model (design.md 8); 1: the paper's nominal definition (unstable, for comparison)">
+    <!-- index 78 --><ScalarVariable name="options.derivatives" valueReference="77" causality="parameter" variability="fixed" initial="exact" description="0: exact derivatives along the closed-loop model (design.md 8); 1: the paper's nominal definition (unstable, for comparison); 2: backward differences low-passed at options.numdiff_cutoff (the ude-numdiff baseline)">
+      <Integer start="0" min="0" max="2"/>
+    </ScalarVariable>
+    <!-- index 79 --><ScalarVariable name="options.numdiff_cutoff" valueReference="78" causality="parameter" variability="fixed" initial="exact" description="Cut-off of the first-order low-pass on each numerical derivative (options.derivatives = 2)">
+      <Real unit="Hz" start="20.0" min="0.0"/>
+    </ScalarVariable>
+    <!-- index 80 --><ScalarVariable name="options.cable_feedforward" valueReference="79" causality="parameter" variability="fixed" initial="exact" description="Coefficient of n_d in W: 0: 1 as (17) implies; 1: k_n as (20) prints">
       <Integer start="0" min="0" max="1"/>
     </ScalarVariable>
-    <!-- index 79 --><ScalarVariable name="options.cable_feedforward" valueReference="78" causality="parameter" variability="fixed" initial="exact" description="Coefficient of n_d in W: 0: 1 as (17) implies; 1: k_n as (20) prints">
+    <!-- index 81 --><ScalarVariable name="controller.law" valueReference="80" causality="parameter" variability="fixed" initial="exact" description="0: the UDE law (gains.*, options.*); 1: the geometric baseline of Sreenath, Lee and Kumar, CDC 2013 (geometric.*)">
       <Integer start="0" min="0" max="1"/>
     </ScalarVariable>
-    <!-- index 80 --><ScalarVariable name="controller.law" valueReference="79" causality="parameter" variability="fixed" initial="exact" description="0: the UDE law (gains.*, options.*); 1: the geometric baseline of Sreenath, Lee and Kumar, CDC 2013 (geometric.*)">
-      <Integer start="0" min="0" max="1"/>
-    </ScalarVariable>
-    <!-- index 81 --><ScalarVariable name="geometric.k_x" valueReference="80" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: load position gain k_x">
+    <!-- index 82 --><ScalarVariable name="geometric.k_x" valueReference="81" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: load position gain k_x">
       <Real unit="N/m" start="0.52" min="0.0"/>
     </ScalarVariable>
-    <!-- index 82 --><ScalarVariable name="geometric.k_v" valueReference="81" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: load velocity gain k_v">
+    <!-- index 83 --><ScalarVariable name="geometric.k_v" valueReference="82" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: load velocity gain k_v">
       <Real unit="N.s/m" start="0.52" min="0.0"/>
     </ScalarVariable>
-    <!-- index 83 --><ScalarVariable name="geometric.k_q" valueReference="82" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: cable direction gain k_q">
+    <!-- index 84 --><ScalarVariable name="geometric.k_q" valueReference="83" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: cable direction gain k_q">
       <Real unit="N" start="8.064" min="0.0"/>
     </ScalarVariable>
-    <!-- index 84 --><ScalarVariable name="geometric.k_omega" valueReference="83" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: cable rate gain k_omega">
+    <!-- index 85 --><ScalarVariable name="geometric.k_omega" valueReference="84" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: cable rate gain k_omega">
       <Real unit="N.s" start="2.016" min="0.0"/>
     </ScalarVariable>
-    <!-- index 85 --><ScalarVariable name="geometric.k_r" valueReference="84" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: attitude gain k_R of the body-rate command">
+    <!-- index 86 --><ScalarVariable name="geometric.k_r" valueReference="85" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: attitude gain k_R of the body-rate command">
       <Real unit="1/s" start="10.0" min="0.0"/>
     </ScalarVariable>
   </ModelVariables>

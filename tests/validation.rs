@@ -68,7 +68,10 @@ fn validation_holds_the_papers_experimental_results_and_comparison_and_writes_th
     assert_eq!(row("exp-wind").checks.len(), 6);
     let md = std::fs::read_to_string(dir.join("report.md")).unwrap();
     assert!(md.contains("| exp-wind |") && md.contains("Cross-check"));
-    assert!(md.contains("| geometric |"), "report has no geometric column");
+    assert!(
+        md.contains("| geometric |"),
+        "report has no geometric column"
+    );
     for name in ["exp-wind", "sim-lissajous"] {
         for p in ["error", "cable", "estimates", "commands", "path"] {
             let f = dir.join(name).join(format!("{p}.png"));

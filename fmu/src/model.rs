@@ -3,6 +3,7 @@
 
 use crate::variables::{Causality, Index, Kind, Variability, Variables, variables};
 use controller::trajectory::{ConstantSpeed, FigureEight, Hover, Line, Viviani, feasibility_p};
+use controller::ude::{NumericalDerivatives, UdeFilters};
 use controller::{
     CableFeedforward, ControlError, ControlOutput, Controller, DerivativeModel, Gains,
     GeometricController, GeometricGains, GeometricParams, LawOptions, Measurement, ModelParams,
@@ -78,10 +79,17 @@ impl Law {
             Law::Geometric(c) => &c.params.model,
         }
     }
-    /// The UDE filter states (the only state a law carries between samples).
-    pub fn filters(&self) -> Option<&controller::ude::UdeFilters> {
+    /// The UDE filter states (state the UDE law carries between samples).
+    pub fn filters(&self) -> Option<&UdeFilters> {
         match self {
             Law::Ude(c) => c.filters(),
+            Law::Geometric(_) => None,
+        }
+    }
+    /// The `ude-numdiff` differentiator's states (the rest of the UDE law's state).
+    pub fn numerical(&self) -> Option<&NumericalDerivatives> {
+        match self {
+            Law::Ude(c) => c.numerical(),
             Law::Geometric(_) => None,
         }
     }
@@ -281,17 +289,17 @@ impl Model {
             },
             gains: self.gains(),
             options: LawOptions {
-                derivatives: if val(ix.option_derivatives) == 1.0 {
-                    DerivativeModel::PaperNominal
-                } else {
-                    DerivativeModel::ClosedLoop
+                derivatives: match val(ix.option_derivatives) as i64 {
+                    1 => DerivativeModel::PaperNominal,
+                    2 => DerivativeModel::Numerical,
+                    _ => DerivativeModel::ClosedLoop,
                 },
+                numdiff_cutoff_hz: val(ix.option_numdiff_cutoff),
                 cable_feedforward: if val(ix.option_cable_feedforward) == 1.0 {
                     CableFeedforward::KN
                 } else {
                     CableFeedforward::Unit
                 },
-                ..LawOptions::default()
             },
             yaw_d: val(ix.yaw_d),
         }
@@ -333,10 +341,16 @@ impl Model {
     }
 
     /// Restore the derived objects after the values were replaced (FMU state restore).
-    pub fn rebuild(&mut self, initialized: bool, filters: Option<controller::ude::UdeFilters>) {
+    pub fn rebuild(
+        &mut self,
+        initialized: bool,
+        filters: Option<UdeFilters>,
+        numerical: Option<NumericalDerivatives>,
+    ) {
         self.controller = self.build_law();
         if let Law::Ude(c) = &mut self.controller {
             c.set_filters(filters);
+            c.set_numerical(numerical);
         }
         self.builtin = if initialized {
             Some(self.build_builtin())

@@ -10,16 +10,18 @@
 //! u64          index of the next control sample
 //! u32 + f64s   every variable's value, by value reference
 //! u8 + f64×19  UDE filters present, then t, Δ̂_L, Δ̂_C, y_L, y_C, a_L, a_C
+//! u8 + f64×19  numerical differentiator present (options.derivatives = 2), then t, the last
+//!              samples of F_xd, ω_d, r_d, and their filtered rates
 //! ```
 
 use crate::description::guid;
 use crate::instance::{Snapshot, State, Status};
 use crate::model::Model;
-use controller::ude::UdeFilters;
+use controller::ude::{NumericalDerivatives, UdeFilters};
 use nalgebra::Vector3;
 
 const MAGIC: &[u8; 8] = b"QSLSFMU\0";
-const VERSION: u32 = 1;
+const VERSION: u32 = 2;
 
 fn state_code(s: State) -> u8 {
     match s {
@@ -68,6 +70,18 @@ pub fn serialize(s: &Snapshot) -> Vec<u8> {
             b.push(1);
             b.extend_from_slice(&f.t.to_le_bytes());
             for v in [f.delta_l, f.delta_c, f.y_l, f.y_c, f.a_l, f.a_c] {
+                for x in v.iter() {
+                    b.extend_from_slice(&x.to_le_bytes());
+                }
+            }
+        }
+    }
+    match s.model.controller.numerical() {
+        None => b.push(0),
+        Some(n) => {
+            b.push(1);
+            b.extend_from_slice(&n.t.to_le_bytes());
+            for v in n.values.iter().chain(n.rates.iter()) {
                 for x in v.iter() {
                     b.extend_from_slice(&x.to_le_bytes());
                 }
@@ -161,6 +175,15 @@ pub fn deserialize(bytes: &[u8]) -> Result<Snapshot, String> {
         }),
         c => return Err(format!("bad filter flag {c}")),
     };
+    let numerical = match r.u8()? {
+        0 => None,
+        1 => Some(NumericalDerivatives {
+            t: r.f64()?,
+            values: [r.v3()?, r.v3()?, r.v3()?],
+            rates: [r.v3()?, r.v3()?, r.v3()?],
+        }),
+        c => return Err(format!("bad differentiator flag {c}")),
+    };
     if r.at != bytes.len() {
         return Err(format!(
             "{} trailing bytes after the state",
@@ -171,7 +194,7 @@ pub fn deserialize(bytes: &[u8]) -> Result<Snapshot, String> {
     model.time = time;
     model.next_sample = next_sample;
     let initialized = !matches!(state, State::Instantiated | State::InitializationMode);
-    model.rebuild(initialized, filters);
+    model.rebuild(initialized, filters, numerical);
     Ok(Snapshot {
         state,
         model,

@@ -65,6 +65,7 @@ pub const UNITS: &[(&str, [i32; 4])] = &[
     ("N/m", [1, 0, -2, 0]),
     ("N.s/m", [1, 0, -1, 0]),
     ("N.s", [1, 1, -1, 0]),
+    ("Hz", [0, 0, -1, 0]),
     ("rad", [0, 0, 0, 1]),
     ("rad/s", [0, 0, -1, 1]),
     ("rad/s2", [0, 0, -2, 1]),
@@ -108,6 +109,7 @@ pub struct Index {
     pub trajectory_velocity: [usize; 3],
     pub option_derivatives: usize,
     pub option_cable_feedforward: usize,
+    pub option_numdiff_cutoff: usize,
     /// 0: the UDE law; 1: the geometric baseline.
     pub law: usize,
     /// k_x, k_v, k_q, k_omega, k_r of the geometric baseline
@@ -474,7 +476,16 @@ pub fn variables() -> Variables {
         [0.0, 1.0, 0.0],
         &format!("Line velocity, {frame}"),
     );
-    let option_derivatives = b.choice("options.derivatives", 1, 0, "0: exact derivatives along the closed-loop model (design.md 8); 1: the paper's nominal definition (unstable, for comparison)");
+    let option_derivatives = b.choice("options.derivatives", 2, 0, "0: exact derivatives along the closed-loop model (design.md 8); 1: the paper's nominal definition (unstable, for comparison); 2: backward differences low-passed at options.numdiff_cutoff (the ude-numdiff baseline)");
+    let option_numdiff_cutoff = b.real(
+        "options.numdiff_cutoff",
+        Parameter,
+        Fixed,
+        "Hz",
+        controller::LawOptions::default().numdiff_cutoff_hz,
+        POSITIVE,
+        "Cut-off of the first-order low-pass on each numerical derivative (options.derivatives = 2)",
+    );
     let option_cable_feedforward = b.choice(
         "options.cable_feedforward",
         1,
@@ -553,6 +564,7 @@ pub fn variables() -> Variables {
         trajectory_velocity,
         option_derivatives,
         option_cable_feedforward,
+        option_numdiff_cutoff,
         law,
         geometric_gains,
     };

@@ -111,14 +111,16 @@ impl Rig {
         }
     }
     fn start(&self, inst: &HostInstance) {
-        self.start_with_law(inst, 0);
+        self.start_with(inst, &[]);
     }
-    /// Start with `controller.law` = `law` (0 UDE, 1 geometric).
-    fn start_with_law(&self, inst: &HostInstance, law: i32) {
+    /// Start with Integer parameters `(vr, value)` set first (e.g. `controller.law`).
+    fn start_with(&self, inst: &HostInstance, integers: &[(usize, i32)]) {
         let s = unsafe {
             let mut s = (inst.lib.setup_experiment)(inst.c, 0, 0.0, 0.0, 0, 0.0);
             s = s.max((inst.lib.enter_initialization_mode)(inst.c));
-            s = s.max((inst.lib.set_integer)(inst.c, &(ix().law as u32), 1, &law));
+            for &(vr, v) in integers {
+                s = s.max((inst.lib.set_integer)(inst.c, &(vr as u32), 1, &v));
+            }
             s = s.max(set_inputs(inst, &self.plant.measurement()));
             s.max((inst.lib.exit_initialization_mode)(inst.c))
         };
@@ -142,21 +144,55 @@ impl Rig {
 
 #[test]
 fn closed_loop_through_the_c_abi_is_bit_identical_to_the_in_process_controller() {
-    closed_loop_matches_in_process(0, &mut UdeController::new(UdeParams::default()));
+    closed_loop_matches_in_process(&[], &mut UdeController::new(UdeParams::default()), 0.05);
 }
 
 #[test]
 fn geometric_law_through_the_c_abi_is_bit_identical_to_the_in_process_controller() {
-    closed_loop_matches_in_process(1, &mut GeometricController::new(GeometricParams::default()));
+    closed_loop_matches_in_process(
+        &[(ix().law, 1)],
+        &mut GeometricController::new(GeometricParams::default()),
+        0.05,
+    );
 }
 
-/// 20 s of the FMU (with `controller.law` = `law`) flying the analytic plant with disturbances,
-/// against `ctl` in process on a second copy of the same plant.
-fn closed_loop_matches_in_process(law: i32, ctl: &mut dyn Controller) {
+#[test]
+fn numerical_derivatives_through_the_c_abi_are_bit_identical_to_the_in_process_controller() {
+    let mut p = UdeParams::default();
+    p.options.derivatives = controller::DerivativeModel::Numerical;
+    // without the Brownian forces: with them ude-numdiff diverges (see the README)
+    closed_loop_matches_in_process_with(
+        &[(ix().option_derivatives, 2)],
+        &mut UdeController::new(p),
+        false,
+        1e-3,
+    );
+}
+
+/// 20 s of the FMU (with the Integer parameters `integers` set) flying the analytic plant with
+/// disturbances, against `ctl` in process on a second copy of the same plant; the FMU's load
+/// error at the end must be under `bound` [m].
+fn closed_loop_matches_in_process(integers: &[(usize, i32)], ctl: &mut dyn Controller, bound: f64) {
+    closed_loop_matches_in_process_with(integers, ctl, true, bound)
+}
+
+/// As [`closed_loop_matches_in_process`], with the Brownian forces on or off.
+fn closed_loop_matches_in_process_with(
+    integers: &[(usize, i32)],
+    ctl: &mut dyn Controller,
+    brownian: bool,
+    bound: f64,
+) {
     let lib = lib();
     let inst = HostInstance::new(&lib, "a", &guid(), false).unwrap();
+    let config = DisturbanceConfig {
+        seed: 1,
+        brownian,
+        ..Default::default()
+    };
     let mut rig = Rig::new(1);
-    rig.start_with_law(&inst, law);
+    rig.dist = Disturbances::new(&config);
+    rig.start_with(&inst, integers);
     // In process: the same controller type, the same plant and disturbances.
     let traj = qsls::scenario::TrajectoryConfig::Lissajous {
         v_d: 0.5,
@@ -164,10 +200,7 @@ fn closed_loop_matches_in_process(law: i32, ctl: &mut dyn Controller) {
     }
     .build();
     let mut plant = PaperPlant::new(ModelParams::default(), &InitialState::default());
-    let mut dist = Disturbances::new(&DisturbanceConfig {
-        seed: 1,
-        ..Default::default()
-    });
+    let mut dist = Disturbances::new(&config);
     for i in 0..20_000 {
         let t = i as f64 * H;
         let mut m = plant.measurement();
@@ -194,7 +227,7 @@ fn closed_loop_matches_in_process(law: i32, ctl: &mut dyn Controller) {
     // and it tracked: the error is small at the end
     let mut e = [0.0];
     inst.get_real(&[ix().e_p_norm as u32], &mut e);
-    assert!(e[0] < 0.05, "load error {} m after 20 s", e[0]);
+    assert!(e[0] < bound, "load error {} m after 20 s", e[0]);
 }
 
 fn expect_error(inst: &HostInstance, status: c_int, want: c_int, needle: &str) {
@@ -460,10 +493,20 @@ fn interleaved_and_threaded_instances_are_independent() {
 
 #[test]
 fn state_get_set_and_serialize_round_trips_continue_bit_identically() {
+    state_round_trips(&[]);
+}
+
+#[test]
+fn state_round_trips_carry_the_numerical_differentiator_and_the_geometric_law() {
+    state_round_trips(&[(ix().option_derivatives, 2)]);
+    state_round_trips(&[(ix().law, 1)]);
+}
+
+fn state_round_trips(integers: &[(usize, i32)]) {
     let lib = lib();
     let inst = HostInstance::new(&lib, "s", &guid(), false).unwrap();
     let mut rig = Rig::new(5);
-    rig.start(&inst);
+    rig.start_with(&inst, integers);
     for _ in 0..1500 {
         rig.step(&inst);
     }
