@@ -47,7 +47,7 @@ type V = VJet<4>;
 ///   critically damped 2 rad/s pair, `k_x = k_v = 4M`, diverges from the 2 m initial error of
 ///   `exp-lissajous-1.0` under motion capture.)
 /// - cable: critically damped at 8 rad/s, `k_q = 64 m_Q ℓ`, `k_ω = 16 m_Q ℓ`. The cascade needs
-///   it well above the load loop: at 4 rad/s `sim-line` errs by 28 cm.
+///   it well above the load loop: at 4 rad/s `sim-line` errs by 5.6 cm (1.3 cm at 8 rad/s).
 /// - attitude: `k_R = 10` rad/s, inside the cable loop and outside the flight controller's
 ///   40 rad/s rate loop.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
