@@ -38,9 +38,10 @@ test: fmu
 	$(PY) -m pytest -q tests/python
 
 # The main job: the FMU, then the paper's simulation and experiment scenarios, checked against
-# the paper, cross-checked on two plants, plotted; prints the table, writes out/validation/report.md.
+# the paper, cross-checked on two plants, compared with the baselines, plotted; prints the table,
+# writes out/validation/report.md.
 demo: fmu
-	$(QSLS) validate --out $(OUT)/validation
+	$(QSLS) validate --compare --out $(OUT)/validation
 
 # The controller as an FMI 2.0 Co-Simulation FMU; also refreshes the committed modelDescription.xml.
 fmu: build
