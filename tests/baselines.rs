@@ -1,7 +1,7 @@
 //! The geometric baseline (Sreenath, Lee & Kumar, CDC 2013) in closed loop, against what its
 //! structure predicts: exact tracking on the nominal model, and a steady error of exactly
 //! `Δ(m_Q + m_L) g / k_x` when it is told a wrong load mass (it has no estimator), where the UDE
-//! law's error goes to zero.
+//! law's error goes to zero; and the UDE law's own limit under a wrong mass.
 
 use qsls::runner::Summary;
 use qsls::scenario;
@@ -56,4 +56,26 @@ fn geometric_steady_error_under_a_wrong_load_mass_is_the_mass_error_over_k_x() {
     // The UDE law, told the same wrong mass, removes the error.
     let (_, ude) = run("hover", &sets);
     assert!(ude.last().unwrap().load_error < 1e-4);
+}
+
+/// The README's advice for an uncertain load mass: told 0.03 kg with a true 0.075 kg, the UDE
+/// law at the paper's bandwidth (`k_L = k_C = 10`) diverges on the disturbance-free Lissajous,
+/// and at half the bandwidth it tracks to a few millimetres.
+#[test]
+fn halving_the_ude_bandwidth_tolerates_a_load_two_and_a_half_times_heavier_than_believed() {
+    let wrong = ["controller.model.m_l=0.03", "plant.model.m_l=0.075"];
+    let (paper, _) = run("sim-lissajous-nodist", &wrong);
+    assert!(paper.diverged, "k = 10 flew: {} m", paper.mean_load_error_m);
+    let slow = [
+        &wrong[..],
+        &["controller.gains.k_l=5", "controller.gains.k_c=5"],
+    ]
+    .concat();
+    let (half, _) = run("sim-lissajous-nodist", &slow);
+    assert!(!half.diverged, "{:?}", half.divergence_reason);
+    assert!(
+        half.mean_load_error_m < 0.01,
+        "k = 5: {} m",
+        half.mean_load_error_m
+    );
 }
