@@ -30,7 +30,9 @@ use crate::jet::VJet;
 use crate::math::e3;
 use crate::params::ModelParams;
 use crate::trajectory::TrajectoryPoint;
-use crate::types::{Command, ControlError, ControlOutput, Controller, Diagnostics, Measurement};
+use crate::types::{
+    Command, ControlError, ControlOutput, Controller, Diagnostics, Measurement, check_inputs,
+};
 use crate::ude::cable_state;
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
@@ -262,15 +264,7 @@ impl Controller for GeometricController {
         m: &Measurement,
         reference: &TrajectoryPoint,
     ) -> Result<ControlOutput, ControlError> {
-        if let Some(field) = m.first_non_finite() {
-            return Err(ControlError::NonFinite(field));
-        }
-        if !reference.is_finite() {
-            return Err(ControlError::NonFinite("reference"));
-        }
-        if !t.is_finite() {
-            return Err(ControlError::NonFinite("time"));
-        }
+        check_inputs(t, m, reference)?;
         if let Some(previous) = self.last_t
             && t < previous
         {

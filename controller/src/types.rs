@@ -122,6 +122,24 @@ impl std::fmt::Display for ControlError {
 
 impl std::error::Error for ControlError {}
 
+/// The checks every controller makes before its law: finite time, measurement and reference.
+pub fn check_inputs(
+    t: f64,
+    m: &Measurement,
+    reference: &TrajectoryPoint,
+) -> Result<(), ControlError> {
+    if let Some(field) = m.first_non_finite() {
+        return Err(ControlError::NonFinite(field));
+    }
+    if !reference.is_finite() {
+        return Err(ControlError::NonFinite("reference"));
+    }
+    if !t.is_finite() {
+        return Err(ControlError::NonFinite("time"));
+    }
+    Ok(())
+}
+
 /// One small interface for every controller (UDE and baselines): measured state and reference
 /// in, command out.
 pub trait Controller: Send {

@@ -19,7 +19,9 @@ use crate::jet::{Jet, VJet};
 use crate::math::{e3, project_out, wrap_angle, yaw_of};
 use crate::params::{CableFeedforward, DerivativeModel, UdeParams};
 use crate::trajectory::TrajectoryPoint;
-use crate::types::{Command, ControlError, ControlOutput, Controller, Diagnostics, Measurement};
+use crate::types::{
+    Command, ControlError, ControlOutput, Controller, Diagnostics, Measurement, check_inputs,
+};
 use nalgebra::{Matrix3, Vector3};
 
 /// Jets carry orders 0..=3 (`F⃛_xd` is the highest derivative the law needs).
@@ -527,15 +529,7 @@ impl Controller for UdeController {
         m: &Measurement,
         reference: &TrajectoryPoint,
     ) -> Result<ControlOutput, ControlError> {
-        if let Some(field) = m.first_non_finite() {
-            return Err(ControlError::NonFinite(field));
-        }
-        if !reference.is_finite() {
-            return Err(ControlError::NonFinite("reference"));
-        }
-        if !t.is_finite() {
-            return Err(ControlError::NonFinite("time"));
-        }
+        check_inputs(t, m, reference)?;
         let (n, omega) = cable_state(m)?;
         let k = self.params.gains;
         let y_c = n.cross(&omega);
