@@ -219,26 +219,17 @@ impl Model {
             tunable |= self.vars.list[vr as usize].variability == Variability::Tunable;
         }
         if tunable && self.builtin.is_some() {
+            let (gains, geometric) = (self.gains(), self.geometric_gains());
             let yaw_d = self.values[self.ix().yaw_d];
             match &mut self.controller {
-                Law::Ude(c) => {
-                    c.params.gains = Self::gains_of(&self.values, &self.vars.index);
-                    c.params.yaw_d = yaw_d;
-                }
-                Law::Geometric(c) => {
-                    c.params.gains = Self::geometric_gains_of(&self.values, &self.vars.index);
-                    c.params.yaw_d = yaw_d;
-                }
+                Law::Ude(c) => (c.params.gains, c.params.yaw_d) = (gains, yaw_d),
+                Law::Geometric(c) => (c.params.gains, c.params.yaw_d) = (geometric, yaw_d),
             }
         }
     }
 
     fn gains(&self) -> Gains {
-        Self::gains_of(&self.values, self.ix())
-    }
-
-    fn gains_of(values: &[f64], ix: &Index) -> Gains {
-        let g = ix.gains.map(|vr| values[vr]);
+        let g = self.ix().gains.map(|vr| self.values[vr]);
         Gains {
             k_p: g[0],
             k_2: g[1],
@@ -251,8 +242,8 @@ impl Model {
         }
     }
 
-    fn geometric_gains_of(values: &[f64], ix: &Index) -> GeometricGains {
-        let g = ix.geometric_gains.map(|vr| values[vr]);
+    fn geometric_gains(&self) -> GeometricGains {
+        let g = self.ix().geometric_gains.map(|vr| self.values[vr]);
         GeometricGains {
             k_x: g[0],
             k_v: g[1],
@@ -268,7 +259,7 @@ impl Model {
         if self.values[self.ix().law] == 1.0 {
             Law::Geometric(GeometricController::new(GeometricParams {
                 model: p.model,
-                gains: Self::geometric_gains_of(&self.values, self.ix()),
+                gains: self.geometric_gains(),
                 yaw_d: p.yaw_d,
             }))
         } else {
