@@ -306,3 +306,25 @@ fn hover_push_and_yaw_conventions_hold_in_the_rigid_plant_too() {
     }
     assert!(controller::math::yaw_of(&yaw.state.attitude) > 0.2);
 }
+
+#[test]
+fn both_plants_refuse_a_non_positive_or_nan_timestep_by_name() {
+    let v = VehicleParams::default();
+    let s = hanging(
+        &v,
+        Vector3::new(0.0, 0.0, -1.0),
+        Vector3::zeros(),
+        -Vector3::z(),
+    );
+    for dt in [0.0, -1e-3, f64::NAN] {
+        let rigid = RigidPlant::new(v, RateLoopParams::default(), dt, &s)
+            .err()
+            .unwrap();
+        let mujoco = MujocoPlant::new(v, RateLoopParams::default(), dt, &s)
+            .err()
+            .unwrap();
+        for e in [rigid, mujoco] {
+            assert!(e.contains("timestep must be positive"), "{e}");
+        }
+    }
+}

@@ -42,9 +42,7 @@ impl MujocoPlant {
         initial: &RigidState,
     ) -> Result<Self, String> {
         params.validate()?;
-        if !(timestep.is_finite() && timestep > 0.0) {
-            return Err(format!("MuJoCo timestep must be positive, got {timestep}"));
-        }
+        VehicleParams::check_timestep(timestep)?;
         let model = MjModel::from_xml_string(&model_xml(&params, timestep))
             .map_err(|e| format!("MuJoCo rejected the generated model: {e}"))?;
         let quad_joint = id(&model, MjtObjBase::mjOBJ_JOINT, "quad_free")?;

@@ -65,6 +65,15 @@ pub const ROTOR_LAYOUT: [(f64, f64, f64); 4] = [
 ];
 
 impl VehicleParams {
+    /// An error unless the physics step `timestep` [s] is finite and positive (both rigid
+    /// plants call this).
+    pub fn check_timestep(timestep: f64) -> Result<(), String> {
+        if !(timestep.is_finite() && timestep > 0.0) {
+            return Err(format!("plant timestep must be positive, got {timestep}"));
+        }
+        Ok(())
+    }
+
     pub fn validate(&self) -> Result<(), String> {
         self.model.validate()?;
         let positive = [

@@ -81,6 +81,7 @@ impl RigidPlant {
         initial: &RigidState,
     ) -> Result<Self, String> {
         params.validate()?;
+        VehicleParams::check_timestep(timestep)?;
         let j = params.inertia_matrix();
         let mut plant = RigidPlant {
             flight: FlightController::new(&params, &rate_loop),
