@@ -78,10 +78,13 @@ impl PlantConfig {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum ControllerKind {
-    /// The UDE-based law of Sec. IV (design.md §8).
+    /// The UDE-based law of Sec. IV (design.md §8), derivatives along the model that
+    /// `controller.options.derivatives` names (default the disturbance-aware one, design.md §9).
     #[default]
     Ude,
-    /// The same backstepping law without the UDEs (`k_L = k_C = 0`).
+    /// The UDE law with derivatives along the disturbance-free model (design.md §8).
+    UdeDisturbanceFree,
+    /// The same backstepping law without any UDE (`k_L = k_C = k_X = k_Y = 0`).
     Nominal,
     /// The UDE law with the paper's printed derivative definition (design.md §8: unstable).
     UdePaper,
@@ -97,6 +100,7 @@ impl ControllerKind {
     pub fn name(&self) -> &'static str {
         match self {
             ControllerKind::Ude => "ude",
+            ControllerKind::UdeDisturbanceFree => "ude-disturbance-free",
             ControllerKind::Nominal => "nominal",
             ControllerKind::UdePaper => "ude-paper",
             ControllerKind::UdeNumdiff => "ude-numdiff",
@@ -110,7 +114,7 @@ impl std::str::FromStr for ControllerKind {
     fn from_str(s: &str) -> Result<Self, String> {
         serde_json::from_value(Value::String(s.to_string())).map_err(|_| {
             format!(
-                "unknown controller '{s}' (known: ude, nominal, ude-paper, ude-numdiff, geometric)"
+                "unknown controller '{s}' (known: ude, ude-disturbance-free, nominal, ude-paper, ude-numdiff, geometric)"
             )
         })
     }
@@ -432,7 +436,13 @@ impl Scenario {
         };
         match c.kind {
             ControllerKind::Ude => {}
-            ControllerKind::Nominal => (p.gains.k_l, p.gains.k_c) = (0.0, 0.0),
+            ControllerKind::UdeDisturbanceFree => {
+                p.options.derivatives = controller::DerivativeModel::DisturbanceFree
+            }
+            ControllerKind::Nominal => {
+                let g = &mut p.gains;
+                (g.k_l, g.k_c, g.k_x, g.k_y) = (0.0, 0.0, 0.0, 0.0)
+            }
             ControllerKind::UdePaper => {
                 p.options.derivatives = controller::DerivativeModel::PaperNominal
             }

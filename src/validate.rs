@@ -32,7 +32,8 @@ pub struct Row {
 }
 
 /// Baselines `--compare` flies.
-pub const BASELINES: [ControllerKind; 4] = [
+pub const BASELINES: [ControllerKind; 5] = [
+    ControllerKind::UdeDisturbanceFree,
     ControllerKind::Nominal,
     ControllerKind::UdeNumdiff,
     ControllerKind::UdePaper,

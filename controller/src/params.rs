@@ -65,6 +65,12 @@ pub struct Gains {
     pub k_l: f64,
     /// `k_C` [1/s], cable UDE filter bandwidth `G_C(s) = k_C/(s + k_C)`. 0 turns the UDE off. Default 10.
     pub k_c: f64,
+    /// `k_X` [1/s], bandwidth of the filter that gives the disturbance-aware derivative model its
+    /// load constant `c_L` (design.md §9; used with `derivatives = disturbance-aware`). 0 makes
+    /// that model the disturbance-free one. Default 10 (= `k_L`'s default).
+    pub k_x: f64,
+    /// `k_Y` [1/s], the same for the cable constant `c_C` (design.md §9). Default 10 (= `k_C`'s).
+    pub k_y: f64,
 }
 
 impl Default for Gains {
@@ -78,6 +84,8 @@ impl Default for Gains {
             k_omega_q: 4.0,
             k_l: 10.0,
             k_c: 10.0,
+            k_x: 10.0,
+            k_y: 10.0,
         }
     }
 }
@@ -94,6 +102,8 @@ impl Gains {
             ("k_omega_q", self.k_omega_q),
             ("k_l", self.k_l),
             ("k_c", self.k_c),
+            ("k_x", self.k_x),
+            ("k_y", self.k_y),
         ];
         for (name, v) in all {
             if !(v.is_finite() && v >= 0.0) {
@@ -117,14 +127,20 @@ pub enum CableFeedforward {
     KN,
 }
 
-/// Along which model the controller differentiates its own signals (design.md §8).
+/// Along which model the controller differentiates its own signals (design.md §8, §9).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum DerivativeModel {
-    /// Exact derivatives along the disturbance-free closed-loop model, UDE states propagated.
-    /// Default: the one that works.
+    /// Exact derivatives along the closed-loop x-system (8) with the unknown part of the load and
+    /// cable disturbances held at the constants `c_L`, `c_C` that two UDEs of their own estimate
+    /// (bandwidths `k_X`, `k_Y`), UDE states propagated (design.md §9). Default: under a steady
+    /// disturbance the estimates then equal it and `n = n_d`.
     #[default]
-    ClosedLoop,
+    DisturbanceAware,
+    /// Exact derivatives along the disturbance-free closed-loop model (`c_L = c_C = 0`), UDE
+    /// states propagated (design.md §8). Identical to `disturbance-aware` without disturbance.
+    #[serde(alias = "closed-loop")]
+    DisturbanceFree,
     /// The paper's definition: nominal part with estimation errors zero (`ė_v = -w`, `Δ̂`
     /// frozen). Unstable at the paper's gains; kept to show it.
     PaperNominal,
@@ -134,6 +150,16 @@ pub enum DerivativeModel {
     Numerical,
 }
 
+impl DerivativeModel {
+    /// Every model, in the order of the FMU's `options.derivatives` values.
+    pub const ALL: [DerivativeModel; 4] = [
+        DerivativeModel::DisturbanceAware,
+        DerivativeModel::PaperNominal,
+        DerivativeModel::Numerical,
+        DerivativeModel::DisturbanceFree,
+    ];
+}
+
 /// Variants of the law that the paper's text leaves open or prints differently.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -141,7 +167,8 @@ pub struct LawOptions {
     pub cable_feedforward: CableFeedforward,
     pub derivatives: DerivativeModel,
     /// Cut-off of the first-order low-pass on each numerical derivative [Hz] (with
-    /// `derivatives = numerical`). Default 20.
+    /// `derivatives = numerical`). Default 5: with the differentiators started from their first samples, it flies `hover`,
+    /// `sim-lissajous` and `sim-lissajous-nodist`, which 10 and 20 Hz do not (see the README).
     pub numdiff_cutoff_hz: f64,
 }
 
@@ -149,8 +176,8 @@ impl Default for LawOptions {
     fn default() -> Self {
         LawOptions {
             cable_feedforward: CableFeedforward::Unit,
-            derivatives: DerivativeModel::ClosedLoop,
-            numdiff_cutoff_hz: 20.0,
+            derivatives: DerivativeModel::DisturbanceAware,
+            numdiff_cutoff_hz: 5.0,
         }
     }
 }

@@ -5,10 +5,14 @@
 //!   `Δ̂_L = k_L (v_L + ϖ_L)`.
 //! - [`UdeController::cable_law`]: `n_d`, `ω_d`, `e_ω`, `W` (from (18)), the cable UDE
 //!   `Δ̂_C = k_C (S(n)ω + ϖ_C)`, `τ_x = W + Δ̂_C`, (7) `F_x`, `r_d`.
-//! - [`UdeController::load_rates`], [`UdeController::cable_rates`]: the disturbance-free
-//!   x-system (8) along which the law's derivatives are taken, and the UDE filter equations.
+//! - [`UdeController::load_rates`], [`UdeController::cable_rates`]: the x-system (8) along which
+//!   the law's derivatives are taken, and the UDE filter equations.
+//! - [`UdeController::model_constants`]: the one place that decides which model that is
+//!   (design.md §9 disturbance-aware, with held constants `c_L`, `f_C`; §8 disturbance-free; the
+//!   paper's nominal one).
 //! - [`UdeController::command`]: (6) `T = -F_xᵀ r` and (21) `ω_Q`.
-//! - [`UdeFilters::advance`]: the two UDEs between updates (first-order hold on the measurement).
+//! - [`UdeFilters::advance`]: the four UDEs between updates (first-order hold on the measurement):
+//!   the law's `Δ̂_L`, `Δ̂_C` (14), and the §9 model's constants `c_L`, `c_C`.
 //!
 //! Derivatives (`Ḟ_xd, F̈_xd, F⃛_xd, ω̇_d, ω̈_d, ṙ_d`) come from jets (see `jet.rs`): the law is
 //! evaluated on jets of the model state, the state jets are extended by one order through the
@@ -17,7 +21,7 @@
 
 use crate::jet::{Jet, VJet};
 use crate::math::{e3, project_out, wrap_angle, yaw_of};
-use crate::params::{CableFeedforward, DerivativeModel, UdeParams};
+use crate::params::{CableFeedforward, DerivativeModel, Gains, ModelParams, UdeParams};
 use crate::trajectory::TrajectoryPoint;
 use crate::types::{
     Command, ControlError, ControlOutput, Controller, Diagnostics, Measurement, check_inputs,
@@ -53,9 +57,14 @@ pub struct ModelState {
     pub varpi_l: Vector3<f64>,
     /// Cable UDE state `ϖ_C` [rad/s].
     pub varpi_c: Vector3<f64>,
+    /// Held constant `c_L` [m/s²] in the model's `ė_v` (design.md §9; zero in the §8 model).
+    pub c_l: Vector3<f64>,
+    /// Held constant `f_C = -c_C` [rad/s²] in the model's `ω̇ = S(n)τ_x + a_C + S(n) f_C`
+    /// (design.md §9; zero in the §8 model).
+    pub f_c: Vector3<f64>,
 }
 
-/// Jets of the model state.
+/// Jets of the model state, and the model's held constants.
 #[derive(Clone, Copy, Debug)]
 struct StateJets {
     e_p: V,
@@ -64,6 +73,8 @@ struct StateJets {
     omega: V,
     varpi_l: V,
     varpi_c: V,
+    c_l: V,
+    f_c: V,
 }
 
 /// The law's signals as jets in time: `deriv(k)` gives the exact k-th time derivative along
@@ -90,6 +101,10 @@ pub struct LawJets {
     pub f_x: V,
     /// `r_d = -F_x/‖F_x‖`; known to 1st order.
     pub r_d: V,
+    /// The cable direction `n` and angular velocity `ω` along the model; known to 2nd and 1st
+    /// order.
+    pub n: V,
+    pub omega: V,
     /// Passes of the jet recursion it took.
     pub passes: usize,
 }
@@ -122,12 +137,20 @@ impl RefJets {
     }
 }
 
-/// The two UDEs between updates.
+/// The four UDEs between updates.
 ///
-/// Both estimators have the form `Δ̂ = G * (ẏ - a)` with `G(s) = k/(s + k)`:
-/// the load UDE with `y = v_L`, `a = F_xd/m_L + g e3` (16), the cable UDE with `y = S(n)ω`,
-/// `a = S(ṅ)ω - Π(n)τ_x` (design.md §8: `Δ_C = S(n)ω̇ + Π(n)τ_x`). The paper realises them
-/// without differentiating `y` through `Δ̂ = k (y + ϖ)`, `ϖ̇ = -k ϖ - k y - a`.
+/// Each estimator has the form `Δ̂ = G * (ẏ - a)` with `G(s) = k/(s + k)`:
+/// - the load UDE with `y = v_L`, `a = F_xd/m_L + g e3` (16), gain `k_L`;
+/// - the cable UDE with `y = S(n)ω`, `a = S(ṅ)ω - Π(n)τ_x` (design.md §8:
+///   `Δ_C = S(n)ω̇ + Π(n)τ_x`), gain `k_C`;
+/// - the §9 model's load constant `c_L = G_X * (Δ_Lx - a_L)`: `y = v_L`,
+///   `a = T_x n/m_L + g e3 + a_L` with the measured attitude-error part
+///   `a_L = -n nᵀ Π(r) F_x/(m_L + m_Q)`, gain `k_X`;
+/// - its cable constant `c_C = G_Y * (Δ_C - S(n) a_C)`: `y = S(n)ω`,
+///   `a = S(ṅ)ω - Π(n)τ_x + S(n) a_C` with `a_C = -S(n) Π(r) F_x/(m_Q ℓ)`, gain `k_Y`.
+///
+/// The paper realises them without differentiating `y` through `Δ̂ = k (y + ϖ)`,
+/// `ϖ̇ = -k ϖ - k y - a`.
 ///
 /// Between samples, `a` is held and `y` is taken linear between its two measured samples (a
 /// first-order hold, so the measured increment of `y` enters exactly):
@@ -146,6 +169,15 @@ pub struct UdeFilters {
     /// `a_L` [m/s²] and `a_C` [rad/s²] held since `t`.
     pub a_l: Vector3<f64>,
     pub a_c: Vector3<f64>,
+    /// The §9 model's constants `c_L` [m/s²] and `c_C` [rad/s²] at `t`.
+    pub c_l: Vector3<f64>,
+    pub c_c: Vector3<f64>,
+    /// Their filters' `a` [m/s²], [rad/s²] at `t`, and its rate along the model [m/s³],
+    /// [rad/s³]: these two filters hold `a` linear over the step (see [`UdeFilters::advance`]).
+    pub a_x: Vector3<f64>,
+    pub a_y: Vector3<f64>,
+    pub a_x_rate: Vector3<f64>,
+    pub a_y_rate: Vector3<f64>,
 }
 
 /// One step of `Δ̂ = G * (ẏ - a)`, `G = k/(s+k)`, over `h ≥ 0` with `a` held and `y` linear.
@@ -162,35 +194,93 @@ fn ude_step(
     delta * (1.0 - c) + (y1 - y0) * dy_gain - a * c
 }
 
+/// [`ude_step`] with `a` linear over the step, `a(s) = a0 + a1 s`:
+/// `Δ̂⁺ = e^{-kh} Δ̂ + (1 - e^{-kh})(y⁺ - y)/h - (1 - e^{-kh}) a0 - (h - (1 - e^{-kh})/k) a1`.
+fn ude_step_linear(
+    delta: &Vector3<f64>,
+    y0: &Vector3<f64>,
+    y1: &Vector3<f64>,
+    a0: &Vector3<f64>,
+    a1: &Vector3<f64>,
+    k: f64,
+    h: f64,
+) -> Vector3<f64> {
+    let c = -(-k * h).exp_m1();
+    // ∫_0^h k e^{-k(h-s)} s ds = h - c/k, → 0 as k → 0
+    let ramp = if k > 0.0 { h - c / k } else { 0.0 };
+    ude_step(delta, y0, y1, a0, k, h) - a1 * ramp
+}
+
 /// `ϖ = Δ̂/k - y`, the paper's filter state (any `Δ̂` is 0 when `k = 0`).
 fn varpi(delta: &Vector3<f64>, y: &Vector3<f64>, k: f64) -> Vector3<f64> {
     if k > 0.0 { delta / k - y } else { -y }
 }
 
 impl UdeFilters {
-    /// The filters at time `t` given the new measurements `y_l = v_L`, `y_c = S(n)ω`.
-    pub fn advance(
-        &self,
-        t: f64,
-        y_l: &Vector3<f64>,
-        y_c: &Vector3<f64>,
-        k_l: f64,
-        k_c: f64,
-    ) -> Self {
-        let h = t - self.t;
+    /// Filters started at `t` with all four estimates zero (`ϖ(0) = -y(0)`).
+    pub fn start(t: f64, y_l: &Vector3<f64>, y_c: &Vector3<f64>) -> Self {
+        let zero = Vector3::zeros();
         UdeFilters {
             t,
-            delta_l: ude_step(&self.delta_l, &self.y_l, y_l, &self.a_l, k_l, h),
-            delta_c: ude_step(&self.delta_c, &self.y_c, y_c, &self.a_c, k_c, h),
+            delta_l: zero,
+            delta_c: zero,
+            y_l: *y_l,
+            y_c: *y_c,
+            a_l: zero,
+            a_c: zero,
+            c_l: zero,
+            c_c: zero,
+            a_x: zero,
+            a_y: zero,
+            a_x_rate: zero,
+            a_y_rate: zero,
+        }
+    }
+
+    /// The filters at time `t` given the new measurements `y_l = v_L`, `y_c = S(n)ω`.
+    pub fn advance(&self, t: f64, y_l: &Vector3<f64>, y_c: &Vector3<f64>, k: &Gains) -> Self {
+        let h = t - self.t;
+        let (yl0, yc0) = (&self.y_l, &self.y_c);
+        UdeFilters {
+            t,
+            delta_l: ude_step(&self.delta_l, yl0, y_l, &self.a_l, k.k_l, h),
+            delta_c: ude_step(&self.delta_c, yc0, y_c, &self.a_c, k.k_c, h),
             y_l: *y_l,
             y_c: *y_c,
             a_l: self.a_l,
             a_c: self.a_c,
+            c_l: ude_step_linear(&self.c_l, yl0, y_l, &self.a_x, &self.a_x_rate, k.k_x, h),
+            c_c: ude_step_linear(&self.c_c, yc0, y_c, &self.a_y, &self.a_y_rate, k.k_y, h),
+            a_x: self.a_x,
+            a_y: self.a_y,
+            a_x_rate: self.a_x_rate,
+            a_y_rate: self.a_y_rate,
         }
     }
 }
 
+/// The measured attitude-error parts of the lumped disturbances (the formulas below (8), with
+/// `Π(r)F_x` as design.md §8 corrects them): `a_L = -n nᵀ Π(r) F_x/(m_L + m_Q)` [m/s²] in the
+/// load's and `a_C = -S(n) Π(r) F_x/(m_Q ℓ)` [rad/s²] in the cable's.
+fn attitude_error_terms(
+    n: &Vector3<f64>,
+    r: &Vector3<f64>,
+    f_x: &Vector3<f64>,
+    m: &ModelParams,
+) -> (Vector3<f64>, Vector3<f64>) {
+    let pi_r_fx = project_out(r, f_x);
+    let a_l = -n * n.dot(&pi_r_fx) / (m.m_l + m.m_q);
+    let a_c = -n.cross(&pi_r_fx) / (m.m_q * m.ell);
+    (a_l, a_c)
+}
+
 /// Low-passed backward differences of `F_xd`, `ω_d`, `r_d` (the ude-numdiff baseline).
+///
+/// The three form a cascade: `ω_d` is built from `Ḟ_xd`, and `r_d` from `ω̇_d`. A signal's samples
+/// count only from the first sample at which every rate it is built from is known, and its rate
+/// starts from its first backward difference (not from zero, which would make the filter ramp up
+/// and the next signal in the cascade see that ramp as a fast change: a kick at start-up).
+/// Until then its rate is taken as zero.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NumericalDerivatives {
     /// Time of the previous sample [s].
@@ -198,10 +288,12 @@ pub struct NumericalDerivatives {
     /// Previous samples and current filtered rates of `F_xd` [N], `ω_d` [rad/s], `r_d`.
     pub values: [Vector3<f64>; 3],
     pub rates: [Vector3<f64>; 3],
+    /// Valid samples seen of each signal, counted up to 2: 0 none, 1 a value, 2 a rate.
+    pub seen: [u8; 3],
 }
 
 impl NumericalDerivatives {
-    /// The filtered rate of signal `i` with the new sample `v` at `t` (zero on the first).
+    /// The filtered rate of signal `i` with the new sample `v` at `t`.
     fn rate(
         prev: &Option<Self>,
         next: &mut Self,
@@ -211,14 +303,24 @@ impl NumericalDerivatives {
         cutoff_hz: f64,
     ) -> Vector3<f64> {
         next.values[i] = v;
-        next.rates[i] = match prev {
+        // signals 0..i were updated for this sample already
+        let upstream_known = next.seen[..i].iter().all(|&s| s == 2);
+        (next.rates[i], next.seen[i]) = match prev {
+            _ if !upstream_known => (Vector3::zeros(), 0),
+            Some(p) if p.seen[i] == 0 => (Vector3::zeros(), 1),
             Some(p) if t > p.t => {
                 let h = t - p.t;
-                let alpha = -(-2.0 * std::f64::consts::PI * cutoff_hz * h).exp_m1();
-                p.rates[i] + ((v - p.values[i]) / h - p.rates[i]) * alpha
+                let difference = (v - p.values[i]) / h;
+                let rate = if p.seen[i] == 1 {
+                    difference
+                } else {
+                    let alpha = -(-2.0 * std::f64::consts::PI * cutoff_hz * h).exp_m1();
+                    p.rates[i] + (difference - p.rates[i]) * alpha
+                };
+                (rate, 2)
             }
-            Some(p) => p.rates[i],
-            None => Vector3::zeros(),
+            Some(p) => (p.rates[i], p.seen[i]),
+            None => (Vector3::zeros(), 1),
         };
         next.rates[i]
     }
@@ -352,19 +454,24 @@ impl UdeController {
             tau_x,
             f_x,
             r_d,
+            n: x.n,
+            omega: x.omega,
             passes,
         }
     }
 
-    /// Load-state rates along the model: `ė_p = e_v`, `ė_v = T_x n/m_L + g e3 - p̈_d` ((8) with
-    /// `Δ_Lx = 0`), `ϖ̇_L = -k_L ϖ_L - k_L v_L - F_xd/m_L - g e3`.
+    /// Load-state rates along the model: `ė_p = e_v`, `ė_v = T_x n/m_L + g e3 - p̈_d + c_L`
+    /// ((8) with the unknown part of `Δ_Lx` held at `c_L`, design.md §9; `c_L = 0` in §8's),
+    /// `ϖ̇_L = -k_L ϖ_L - k_L v_L - F_xd/m_L - g e3`.
     /// Paper's nominal model instead: `ė_v = -w`.
     fn load_rates(&self, x: &StateJets, load: &LoadJets, rf: &RefJets) -> (V, V, V) {
         let p = &self.params;
         let (k, m) = (&p.gains, &p.model);
         let e_v_dot = match p.options.derivatives {
-            DerivativeModel::ClosedLoop | DerivativeModel::Numerical => {
-                (x.n.mul_scalar(&load.t_x) * (1.0 / m.m_l) - rf.a).add_const(e3() * m.g)
+            DerivativeModel::DisturbanceAware
+            | DerivativeModel::DisturbanceFree
+            | DerivativeModel::Numerical => {
+                (x.n.mul_scalar(&load.t_x) * (1.0 / m.m_l) - rf.a + x.c_l).add_const(e3() * m.g)
             }
             DerivativeModel::PaperNominal => -load.w,
         };
@@ -373,22 +480,25 @@ impl UdeController {
         (x.e_v, e_v_dot, varpi_l_dot)
     }
 
-    /// Cable-state rates along the model: `ω̇ = S(n) τ_x + a_C` with
-    /// `a_C = -S(n) Π(r) F_x/(m_Q ℓ)` held at its measured value,
+    /// Cable-state rates along the model: `ω̇ = S(n) τ_x + a_C + S(n) f_C` with
+    /// `a_C = -S(n) Π(r) F_x/(m_Q ℓ)` held at its measured value and `f_C` the held constant of
+    /// design.md §9 (`f_C` is held, not `S(n) f_C`: that keeps the model's `ω ⊥ n`),
     /// `ϖ̇_C = -k_C ϖ_C - k_C S(n)ω - S(ṅ)ω + Π(n) τ_x`.
     /// Paper's nominal model instead: `ω̇ = S(n)(τ_x - Δ̂_C)`.
     fn cable_rates(&self, x: &StateJets, law: &LawJets, r: &Vector3<f64>) -> (V, V) {
         let p = &self.params;
         let (k, m) = (&p.gains, &p.model);
         let omega_dot = match p.options.derivatives {
-            DerivativeModel::ClosedLoop | DerivativeModel::Numerical => {
+            DerivativeModel::DisturbanceAware
+            | DerivativeModel::DisturbanceFree
+            | DerivativeModel::Numerical => {
                 let a_c = if law.f_x.len > 0 {
-                    let f_x = law.f_x.value();
-                    V::constant(-x.n.value().cross(&project_out(r, &f_x)) / (m.m_q * m.ell))
+                    let (_, a_c) = attitude_error_terms(&x.n.value(), r, &law.f_x.value(), m);
+                    V::constant(a_c)
                 } else {
                     V::unknown()
                 };
-                x.n.cross(&law.tau_x) + a_c
+                x.n.cross(&(law.tau_x + x.f_c)) + a_c
             }
             DerivativeModel::PaperNominal => x.n.cross(&(law.tau_x - law.delta_c)),
         };
@@ -418,6 +528,8 @@ impl UdeController {
             omega: V::value_only(x0.omega),
             varpi_l: V::value_only(x0.varpi_l),
             varpi_c: V::value_only(x0.varpi_c),
+            c_l: V::constant(x0.c_l),
+            f_c: V::constant(x0.f_c),
         };
         let mut passes = 0;
         loop {
@@ -464,6 +576,8 @@ impl UdeController {
             omega: value(x0.omega),
             varpi_l: value(x0.varpi_l),
             varpi_c: value(x0.varpi_c),
+            c_l: V::constant(x0.c_l),
+            f_c: V::constant(x0.f_c),
         };
         let cutoff = self.params.options.numdiff_cutoff_hz;
         let prev = self.numerical;
@@ -471,6 +585,7 @@ impl UdeController {
             t,
             values: [Vector3::zeros(); 3],
             rates: [Vector3::zeros(); 3],
+            seen: [0; 3],
         };
         let mut load = self.load_law(&x, &rf);
         let f_xd = load.f_xd.value();
@@ -486,7 +601,7 @@ impl UdeController {
     }
 
     /// (6) and (21): thrust and body rates from the law's `F_x` and `r_d`.
-    fn command(&self, law: &LawJets, attitude: &Matrix3<f64>) -> Command {
+    pub fn command(&self, law: &LawJets, attitude: &Matrix3<f64>) -> Command {
         let k = &self.params.gains;
         let r = attitude * e3();
         let r_d = law.r_d.value();
@@ -502,22 +617,37 @@ impl UdeController {
         }
     }
 
+    /// The held constants `(c_L, f_C)` of the model the derivatives follow: the one place that
+    /// decides it. Disturbance-aware (design.md §9): `c_L` and `f_C = -c_C` from their own UDEs;
+    /// every other model: zero (the paper's nominal model does not use them).
+    pub fn model_constants(&self, filters: &UdeFilters) -> (Vector3<f64>, Vector3<f64>) {
+        match self.params.options.derivatives {
+            DerivativeModel::DisturbanceAware => (filters.c_l, -filters.c_c),
+            DerivativeModel::DisturbanceFree
+            | DerivativeModel::PaperNominal
+            | DerivativeModel::Numerical => (Vector3::zeros(), Vector3::zeros()),
+        }
+    }
+
     /// The model state the law sees for a measurement, with given filter states.
     fn model_state(
+        &self,
         m: &Measurement,
         reference: &TrajectoryPoint,
         filters: &UdeFilters,
-        k_l: f64,
-        k_c: f64,
     ) -> Result<ModelState, ControlError> {
         let (n, omega) = cable_state(m)?;
+        let k = &self.params.gains;
+        let (c_l, f_c) = self.model_constants(filters);
         Ok(ModelState {
             e_p: m.load_position - reference.p[0],
             e_v: m.load_velocity - reference.p[1],
             n,
             omega,
-            varpi_l: varpi(&filters.delta_l, &filters.y_l, k_l),
-            varpi_c: varpi(&filters.delta_c, &filters.y_c, k_c),
+            varpi_l: varpi(&filters.delta_l, &filters.y_l, k.k_l),
+            varpi_c: varpi(&filters.delta_c, &filters.y_c, k.k_c),
+            c_l,
+            f_c,
         })
     }
 }
@@ -540,19 +670,11 @@ impl Controller for UdeController {
                     now: t,
                 });
             }
-            Some(f) => f.advance(t, &m.load_velocity, &y_c, k.k_l, k.k_c),
-            // ϖ_L(0) = -v_L(0), ϖ_C(0) = -S(n(0)) ω(0): both estimates start at zero.
-            None => UdeFilters {
-                t,
-                delta_l: Vector3::zeros(),
-                delta_c: Vector3::zeros(),
-                y_l: m.load_velocity,
-                y_c,
-                a_l: Vector3::zeros(),
-                a_c: Vector3::zeros(),
-            },
+            Some(f) => f.advance(t, &m.load_velocity, &y_c, &k),
+            // ϖ_L(0) = -v_L(0), ϖ_C(0) = -S(n(0)) ω(0): every estimate starts at zero.
+            None => UdeFilters::start(t, &m.load_velocity, &y_c),
         };
-        let x = Self::model_state(m, reference, &filters, k.k_l, k.k_c)?;
+        let x = self.model_state(m, reference, &filters)?;
         let r = m.attitude * e3();
         let (law, numerical) = if self.params.options.derivatives == DerivativeModel::Numerical {
             let (law, nd) = self.evaluate_numerical(&x, reference, t);
@@ -573,9 +695,27 @@ impl Controller for UdeController {
         // The UDEs' model accelerations, held until the next update.
         let model = &self.params.model;
         let tau_x = law.tau_x.value();
+        let (a_l_att, a_c_att) = attitude_error_terms(&n, &r, &law.f_x.value(), model);
         let mut next = filters;
         next.a_l = law.f_xd.value() / model.m_l + e3() * model.g;
         next.a_c = omega.cross(&n).cross(&omega) - project_out(&n, &tau_x);
+        next.a_x = n * (law.t_x.value() / model.m_l) + e3() * model.g + a_l_att;
+        // Their rates along the model, where a_L and a_C are held: d/dt (T_x n)/m_L and
+        // d/dt (S(ṅ)ω - Π(n)τ_x + S(n)a_C). (The ude-numdiff law's jets do not reach them; it
+        // does not use these filters.)
+        let a_y_jet = law.n.d().cross(&law.omega) - law.tau_x.project_out_of(&law.n)
+            + law.n.cross(&V::constant(a_c_att));
+        let finite_or_zero = |v: Vector3<f64>| {
+            if v.iter().all(|x| x.is_finite()) {
+                v
+            } else {
+                Vector3::zeros()
+            }
+        };
+        next.a_x_rate =
+            finite_or_zero((n * law.t_x.deriv(1) + law.n.deriv(1) * law.t_x.value()) / model.m_l);
+        next.a_y_rate = finite_or_zero(a_y_jet.deriv(1));
+        next.a_y = next.a_c + n.cross(&a_c_att);
         self.filters = Some(next);
         self.numerical = numerical;
         let diagnostics = Diagnostics {

@@ -1,6 +1,7 @@
 //! Every derivative the law uses (`Ḟ_xd, F̈_xd, F⃛_xd, ω̇_d, ω̈_d, ṙ_d`) against central finite
-//! differences along the model's own closed loop (design.md §8), integrated here by RK4 from the
-//! model equations written out independently of the controller's jets.
+//! differences along the model's own closed loop (design.md §8, and §9 with its constants `c_L`,
+//! `f_C` held), integrated here by RK4 from the model equations written out independently of the
+//! controller's jets.
 
 use controller::math::{e3, project_out};
 use controller::trajectory::{ConstantSpeed, Viviani};
@@ -8,18 +9,20 @@ use controller::ude::{LawJets, ModelState};
 use controller::{Trajectory, UdeController, UdeParams};
 use nalgebra::Vector3;
 
-/// The closed-loop model: `ė_p = e_v`, `ė_v = T_x n/m_L + g e3 - p̈_d`, `ṅ = ω × n`,
-/// `ω̇ = n × τ_x + a_C` (a_C held), UDE filters by their own equations.
+/// The closed-loop model: `ė_p = e_v`, `ė_v = T_x n/m_L + g e3 - p̈_d + c_L`, `ṅ = ω × n`,
+/// `ω̇ = n × τ_x + a_C + n × f_C` (a_C, c_L, f_C held), UDE filters by their own equations.
 struct Model<'a> {
     ctl: &'a UdeController,
     traj: &'a dyn Trajectory,
     r: Vector3<f64>,
     a_c: Vector3<f64>,
+    c_l: Vector3<f64>,
+    f_c: Vector3<f64>,
 }
 
 type X = [Vector3<f64>; 6];
 
-fn to_state(x: &X) -> ModelState {
+fn to_state(x: &X, c_l: Vector3<f64>, f_c: Vector3<f64>) -> ModelState {
     ModelState {
         e_p: x[0],
         e_v: x[1],
@@ -27,13 +30,15 @@ fn to_state(x: &X) -> ModelState {
         omega: x[3],
         varpi_l: x[4],
         varpi_c: x[5],
+        c_l,
+        f_c,
     }
 }
 
 impl Model<'_> {
     fn law(&self, t: f64, x: &X) -> LawJets {
-        self.ctl
-            .evaluate(&to_state(x), &self.traj.sample(t), &self.r)
+        let state = to_state(x, self.c_l, self.f_c);
+        self.ctl.evaluate(&state, &self.traj.sample(t), &self.r)
     }
 
     fn rhs(&self, t: f64, x: &X) -> X {
@@ -47,9 +52,9 @@ impl Model<'_> {
         let n_dot = w.cross(&n);
         [
             e_v,
-            n * t_x / m.m_l + e3() * m.g - refp.p[2],
+            n * t_x / m.m_l + e3() * m.g - refp.p[2] + self.c_l,
             n_dot,
-            n.cross(&tau_x) + self.a_c,
+            n.cross(&tau_x) + self.a_c + n.cross(&self.f_c),
             -vl * k.k_l - v_l * k.k_l - f_xd / m.m_l - e3() * m.g,
             -vc * k.k_c - n.cross(&w) * k.k_c - n_dot.cross(&w) + project_out(&n, &tau_x),
         ]
@@ -72,17 +77,15 @@ impl Model<'_> {
     }
 }
 
-fn check(name: &str, jet: Vector3<f64>, fd: Vector3<f64>) {
-    let err = (jet - fd).norm() / jet.norm().max(1e-3);
-    eprintln!("{name}: relative error {err:e}");
-    assert!(
-        err < 1e-6,
-        "{name}: jet {jet:?} vs finite difference {fd:?} (relative error {err:e})"
-    );
+/// Relative error of a jet derivative against a finite difference.
+fn rel_err(jet: Vector3<f64>, fd: Vector3<f64>) -> f64 {
+    (jet - fd).norm() / jet.norm().max(1e-3)
 }
 
-#[test]
-fn law_derivatives_match_finite_differences_along_the_closed_loop_model() {
+/// Check every derivative at one state of the model with held constants `(c_l, f_c)`: each
+/// within 1e-6 of its central difference at h = 2.5e-5 s, and each error falling as h² (at least
+/// 3x when h halves from 5e-5 s).
+fn check_all_derivatives(c_l: Vector3<f64>, f_c: Vector3<f64>) {
     let ctl = UdeController::new(UdeParams::default());
     let traj = ConstantSpeed::new(Viviani, 1.0, Vector3::zeros());
     let t0 = 3.7;
@@ -97,7 +100,7 @@ fn law_derivatives_match_finite_differences_along_the_closed_loop_model() {
         Vector3::new(-0.05, 0.01, 0.03),
     ];
     let r = Vector3::new(0.05, -0.1, 1.0).normalize();
-    let law0 = ctl.evaluate(&to_state(&x0), &traj.sample(t0), &r);
+    let law0 = ctl.evaluate(&to_state(&x0, c_l, f_c), &traj.sample(t0), &r);
     let f_x = law0.f_x.value();
     let a_c = -n.cross(&project_out(&r, &f_x)) / (ctl.params.model.m_q * ctl.params.model.ell);
     let model = Model {
@@ -105,41 +108,64 @@ fn law_derivatives_match_finite_differences_along_the_closed_loop_model() {
         traj: &traj,
         r,
         a_c,
+        c_l,
+        f_c,
     };
-    // FD truncation is O(h²): 2.5e-5 leaves it near 1e-8 relative (measured: it falls 4x per halving).
-    let h = 2.5e-5;
-    let xp = model.flow(t0, &x0, h, 4);
-    let xm = model.flow(t0, &x0, -h, 4);
-    let (lp, lm) = (model.law(t0 + h, &xp), model.law(t0 - h, &xm));
-    let fd = |f: &dyn Fn(&LawJets) -> Vector3<f64>| (f(&lp) - f(&lm)) / (2.0 * h);
-    check("dF_xd/dt", law0.f_xd.deriv(1), fd(&|l| l.f_xd.value()));
-    check("d2F_xd/dt2", law0.f_xd.deriv(2), fd(&|l| l.f_xd.deriv(1)));
-    check("d3F_xd/dt3", law0.f_xd.deriv(3), fd(&|l| l.f_xd.deriv(2)));
-    check(
-        "domega_d/dt",
-        law0.omega_d.deriv(1),
-        fd(&|l| l.omega_d.value()),
-    );
-    check(
-        "d2omega_d/dt2",
-        law0.omega_d.deriv(2),
-        fd(&|l| l.omega_d.deriv(1)),
-    );
-    check("dr_d/dt", law0.r_d.deriv(1), fd(&|l| l.r_d.value()));
-    // and the UDE estimates, propagated along the model rather than frozen
-    check(
-        "dDelta_L/dt",
-        law0.delta_l.deriv(1),
-        fd(&|l| l.delta_l.value()),
-    );
-    check(
-        "dDelta_C/dt",
-        law0.delta_c.deriv(1),
-        fd(&|l| l.delta_c.value()),
-    );
+    type Pick = fn(&LawJets, usize) -> Vector3<f64>;
+    // (name, the jet's k-th derivative, k): the derivative is checked against the FD of order k-1
+    let quantities: [(&str, Pick, usize); 8] = [
+        ("dF_xd/dt", |l, k| l.f_xd.deriv(k), 1),
+        ("d2F_xd/dt2", |l, k| l.f_xd.deriv(k), 2),
+        ("d3F_xd/dt3", |l, k| l.f_xd.deriv(k), 3),
+        ("domega_d/dt", |l, k| l.omega_d.deriv(k), 1),
+        ("d2omega_d/dt2", |l, k| l.omega_d.deriv(k), 2),
+        ("dr_d/dt", |l, k| l.r_d.deriv(k), 1),
+        // and the UDE estimates, propagated along the model rather than frozen
+        ("dDelta_L/dt", |l, k| l.delta_l.deriv(k), 1),
+        ("dDelta_C/dt", |l, k| l.delta_c.deriv(k), 1),
+    ];
+    let errors_at = |h: f64| -> Vec<f64> {
+        let xp = model.flow(t0, &x0, h, 4);
+        let xm = model.flow(t0, &x0, -h, 4);
+        let (lp, lm) = (model.law(t0 + h, &xp), model.law(t0 - h, &xm));
+        quantities
+            .iter()
+            .map(|(_, pick, k)| {
+                let fd = (pick(&lp, k - 1) - pick(&lm, k - 1)) / (2.0 * h);
+                rel_err(pick(&law0, *k), fd)
+            })
+            .collect()
+    };
+    let (coarse, fine) = (errors_at(5e-5), errors_at(2.5e-5));
+    for (i, (name, _, _)) in quantities.iter().enumerate() {
+        eprintln!(
+            "{name}: relative error {:e} at h = 5e-5, {:e} at 2.5e-5 (ratio {:.2})",
+            coarse[i],
+            fine[i],
+            coarse[i] / fine[i]
+        );
+        assert!(fine[i] < 1e-6, "{name}: relative error {:e}", fine[i]);
+        assert!(
+            coarse[i] / fine[i] > 3.0,
+            "{name}: error does not fall as h² ({:e} -> {:e})",
+            coarse[i],
+            fine[i]
+        );
+    }
     assert!(
         law0.passes <= 8,
         "jet recursion took {} passes",
         law0.passes
     );
+}
+
+#[test]
+fn law_derivatives_match_finite_differences_along_the_disturbance_free_model() {
+    check_all_derivatives(Vector3::zeros(), Vector3::zeros());
+}
+
+#[test]
+fn law_derivatives_match_finite_differences_along_the_disturbance_aware_model() {
+    // held constants of the size a 0.03 N force on the load and a cable torque give
+    check_all_derivatives(Vector3::new(0.6, -0.2, 0.1), Vector3::new(0.5, 0.3, -0.4));
 }

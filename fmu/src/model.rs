@@ -239,6 +239,8 @@ impl Model {
             k_omega_q: g[5],
             k_l: g[6],
             k_c: g[7],
+            k_x: g[8],
+            k_y: g[9],
         }
     }
 
@@ -280,11 +282,8 @@ impl Model {
             },
             gains: self.gains(),
             options: LawOptions {
-                derivatives: match val(ix.option_derivatives) as i64 {
-                    1 => DerivativeModel::PaperNominal,
-                    2 => DerivativeModel::Numerical,
-                    _ => DerivativeModel::ClosedLoop,
-                },
+                // the variable's range (0..=3) was checked when it was set
+                derivatives: DerivativeModel::ALL[val(ix.option_derivatives) as usize],
                 numdiff_cutoff_hz: val(ix.option_numdiff_cutoff),
                 cable_feedforward: if val(ix.option_cable_feedforward) == 1.0 {
                     CableFeedforward::KN

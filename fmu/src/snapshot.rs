@@ -9,9 +9,10 @@
 //! f64 × 3      last successful time, t0, time
 //! u64          index of the next control sample
 //! u32 + f64s   every variable's value, by value reference
-//! u8 + f64×19  UDE filters present, then t, Δ̂_L, Δ̂_C, y_L, y_C, a_L, a_C
+//! u8 + f64×37  UDE filters present, then t, Δ̂_L, Δ̂_C, y_L, y_C, a_L, a_C, c_L, c_C, a_X, a_Y,
+//!              and the rates of a_X, a_Y
 //! u8 + f64×19  numerical differentiator present (options.derivatives = 2), then t, the last
-//!              samples of F_xd, ω_d, r_d, and their filtered rates
+//! + u8×3       samples of F_xd, ω_d, r_d, their filtered rates, and the valid samples seen of each
 //! ```
 
 use crate::description::guid;
@@ -21,7 +22,9 @@ use controller::ude::{NumericalDerivatives, UdeFilters};
 use nalgebra::Vector3;
 
 const MAGIC: &[u8; 8] = b"QSLSFMU\0";
-const VERSION: u32 = 2;
+/// 3: the disturbance-aware model's filters (c_L, c_C, a_X, a_Y and their rates) joined the UDE
+/// filters, and the differentiator counts its valid samples.
+const VERSION: u32 = 3;
 
 fn state_code(s: State) -> u8 {
     match s {
@@ -69,7 +72,10 @@ pub fn serialize(s: &Snapshot) -> Vec<u8> {
         Some(f) => {
             b.push(1);
             b.extend_from_slice(&f.t.to_le_bytes());
-            for v in [f.delta_l, f.delta_c, f.y_l, f.y_c, f.a_l, f.a_c] {
+            for v in [
+                f.delta_l, f.delta_c, f.y_l, f.y_c, f.a_l, f.a_c, f.c_l, f.c_c, f.a_x, f.a_y,
+                f.a_x_rate, f.a_y_rate,
+            ] {
                 for x in v.iter() {
                     b.extend_from_slice(&x.to_le_bytes());
                 }
@@ -86,6 +92,7 @@ pub fn serialize(s: &Snapshot) -> Vec<u8> {
                     b.extend_from_slice(&x.to_le_bytes());
                 }
             }
+            b.extend_from_slice(&n.seen);
         }
     }
     b
@@ -135,7 +142,7 @@ pub fn deserialize(bytes: &[u8]) -> Result<Snapshot, String> {
     let version = r.u32()?;
     if version != VERSION {
         return Err(format!(
-            "state format version {version}, this FMU reads {VERSION}"
+            "state format version {version} was written by another release of this FMU; this one reads only version {VERSION} (re-create the state with this FMU)"
         ));
     }
     let n = r.u32()? as usize;
@@ -172,6 +179,12 @@ pub fn deserialize(bytes: &[u8]) -> Result<Snapshot, String> {
             y_c: r.v3()?,
             a_l: r.v3()?,
             a_c: r.v3()?,
+            c_l: r.v3()?,
+            c_c: r.v3()?,
+            a_x: r.v3()?,
+            a_y: r.v3()?,
+            a_x_rate: r.v3()?,
+            a_y_rate: r.v3()?,
         }),
         c => return Err(format!("bad filter flag {c}")),
     };
@@ -181,6 +194,7 @@ pub fn deserialize(bytes: &[u8]) -> Result<Snapshot, String> {
             t: r.f64()?,
             values: [r.v3()?, r.v3()?, r.v3()?],
             rates: [r.v3()?, r.v3()?, r.v3()?],
+            seen: [r.u8()?, r.u8()?, r.u8()?],
         }),
         c => return Err(format!("bad differentiator flag {c}")),
     };

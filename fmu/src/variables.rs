@@ -99,7 +99,7 @@ pub struct Index {
     pub ell: usize,
     pub g: usize,
     /// k_p, k_2, k_n, k_omega, k_psi, k_omega_q, k_l, k_c
-    pub gains: [usize; 8],
+    pub gains: [usize; 10],
     pub yaw_d: usize,
     pub control_period: usize,
     pub reference_source: usize,
@@ -426,6 +426,16 @@ pub fn variables() -> Variables {
             10.0,
             "Cable UDE bandwidth k_C (0 turns it off)",
         ),
+        (
+            "gains.k_x",
+            controller::Gains::default().k_x,
+            "Bandwidth k_X of the filter for the disturbance-aware model's load constant c_L (design.md 9)",
+        ),
+        (
+            "gains.k_y",
+            controller::Gains::default().k_y,
+            "Bandwidth k_Y of the filter for the disturbance-aware model's cable constant c_C (design.md 9)",
+        ),
     ];
     let gains = gain_names.map(|(n, start, d)| b.non_negative(n, Tunable, "1/s", start, d));
     let yaw_d = b.real(
@@ -476,7 +486,7 @@ pub fn variables() -> Variables {
         [0.0, 1.0, 0.0],
         &format!("Line velocity, {frame}"),
     );
-    let option_derivatives = b.choice("options.derivatives", 2, 0, "0: exact derivatives along the closed-loop model (design.md 8); 1: the paper's nominal definition (unstable, for comparison); 2: backward differences low-passed at options.numdiff_cutoff (the ude-numdiff baseline)");
+    let option_derivatives = b.choice("options.derivatives", 3, 0, "0: exact derivatives along the disturbance-aware closed-loop model (design.md 9, filters gains.k_x, gains.k_y); 1: the paper's nominal definition (unstable, for comparison); 2: backward differences low-passed at options.numdiff_cutoff (the ude-numdiff baseline); 3: exact derivatives along the disturbance-free closed-loop model (design.md 8)");
     let option_numdiff_cutoff = b.real(
         "options.numdiff_cutoff",
         Parameter,
