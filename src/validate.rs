@@ -7,6 +7,7 @@ use crate::plot::{Table, plot_run};
 use crate::runner::{RunOutput, Summary};
 use crate::scenario::{self, ControllerKind, PlantKind, Scenario};
 use indicatif::{ProgressBar, ProgressStyle};
+use nalgebra::Vector3;
 use rayon::prelude::*;
 use std::fmt::Write;
 use std::path::Path;
@@ -125,6 +126,7 @@ fn checks(s: &Scenario, out: &RunOutput) -> Vec<Check> {
             detail: format!("mean Delta_L-hat along the wind over the last 10 s: {along:+.3} m/s2"),
         });
     }
+    c.extend(estimate_checks(s, out));
     for (i, &t0) in changes.iter().enumerate() {
         let end = changes.get(i + 1).copied().unwrap_or(s.duration_s);
         let worst = samples
@@ -141,10 +143,92 @@ fn checks(s: &Scenario, out: &RunOutput) -> Vec<Check> {
     c
 }
 
+/// How far the mean `Δ̂_L` may be from the mean external-force part of `Δ_L` in a phase.
+pub const ESTIMATE_TOLERANCE: f64 = 0.10;
+
+/// The estimates are truthful: over the last 10 s of each phase of a steady external force (a
+/// wind phase, or the whole run under a constant force), the mean `Δ̂_L` is within 10 % of the
+/// mean external-force part of the lumped `Δ_L` (the formulas below (8), `Sample::delta_l_external`).
+///
+/// `Δ_L` also holds what the plant does that the controller's model does not (on MuJoCo: rotor
+/// lag, the rate loop, a tether offset), which the UDE estimates as well. Where the phase has 5 s
+/// of calm before it, the estimate is taken relative to its mean over that calm, so that only
+/// what the force adds is compared with what the force makes.
+fn estimate_checks(s: &Scenario, out: &RunOutput) -> Vec<Check> {
+    let d = &s.disturbance;
+    // (what, start, end) of each phase
+    let mut phases: Vec<(String, f64, f64)> = d
+        .wind
+        .iter()
+        .map(|w| (format!("wind {:?} m/s", w.velocity_m_s), w.from_s, w.to_s))
+        .collect();
+    if d.constant_load_n != [0.0; 3] || d.constant_quad_n != [0.0; 3] {
+        let what = format!(
+            "constant force {:?} N on the load, {:?} N on the quadrotor",
+            d.constant_load_n, d.constant_quad_n
+        );
+        phases.push((what, 0.0, s.duration_s));
+    }
+    let constant_force = d.constant_load_n != [0.0; 3] || d.constant_quad_n != [0.0; 3];
+    let calm = |from: f64, to: f64| {
+        from >= 0.0 && !constant_force && d.wind.iter().all(|w| w.to_s <= from || w.from_s >= to)
+    };
+    // the mean of a signal over the samples that stepped the plant in [from, to)
+    let mean = |from: f64, to: f64, f: &dyn Fn(&crate::runner::Sample) -> Vector3<f64>| {
+        let v: Vec<Vector3<f64>> = out
+            .samples
+            .iter()
+            .filter(|x| x.t >= from && x.t < to)
+            .map(f)
+            .collect();
+        (!v.is_empty()).then(|| v.iter().sum::<Vector3<f64>>() / v.len() as f64)
+    };
+    phases
+        .into_iter()
+        .map(|(what, start, end)| {
+            let estimate = mean(end - 10.0, end, &|x| x.diagnostics.delta_l_hat);
+            let truth = mean(end - 10.0, end, &|x| x.delta_l_external);
+            let (baseline, relative_to) = if calm(start - 5.0, start) {
+                let b = mean(start - 5.0, start, &|x| x.diagnostics.delta_l_hat);
+                (
+                    b,
+                    format!(", relative to the calm {}-{start} s", start - 5.0),
+                )
+            } else {
+                (Some(Vector3::zeros()), String::new())
+            };
+            let (Some(estimate), Some(truth), Some(baseline)) = (estimate, truth, baseline) else {
+                return Check {
+                    name: format!(
+                        "{what}: mean Delta_L-hat within 10 % of the external-force part"
+                    ),
+                    passed: false,
+                    detail: "the run ended before the phase".into(),
+                };
+            };
+            let added = estimate - baseline;
+            let rel = (added - truth).norm() / truth.norm();
+            let v = |x: &Vector3<f64>| format!("[{:.4}, {:.4}, {:.4}]", x.x, x.y, x.z);
+            Check {
+                name: format!("{what}: mean Delta_L-hat within 10 % of the external-force part"),
+                passed: rel <= ESTIMATE_TOLERANCE,
+                detail: format!(
+                    "last 10 s before {end} s{relative_to}: Delta_L-hat {} vs {} m/s2 ({:.1} %)",
+                    v(&added),
+                    v(&truth),
+                    rel * 100.0
+                ),
+            }
+        })
+        .collect()
+}
+
+/// The scenarios `qsls validate` runs: the paper's simulations and experiments, and the
+/// constant-force hover that checks the estimates.
 fn names() -> Vec<&'static str> {
     scenario::builtin_names()
         .into_iter()
-        .filter(|n| n.starts_with("sim-") || n.starts_with("exp-"))
+        .filter(|n| n.starts_with("sim-") || n.starts_with("exp-") || *n == "hover-force")
         .collect()
 }
 
