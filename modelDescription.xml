@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QslsUdeController" guid="{d39afa92-cd6d-ddf8-2ed1-1a12eeae04f5}" description="UDE-based robust controller for a quadrotor with a cable-slung load: measured load and quadrotor states in, thrust and body-rate command out" generationTool="qsls-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="QslsUdeController" guid="{459b5041-65a4-6ed4-5219-58b5b70b5537}" description="UDE-based robust controller for a quadrotor with a cable-slung load: measured load and quadrotor states in, thrust and body-rate command out" generationTool="qsls-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="QslsUdeController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -227,64 +227,70 @@
     <!-- index 66 --><ScalarVariable name="gains.k_c" valueReference="65" causality="parameter" variability="tunable" initial="exact" description="Cable UDE bandwidth k_C (0 turns it off)">
       <Real unit="1/s" start="10.0" min="0.0"/>
     </ScalarVariable>
-    <!-- index 67 --><ScalarVariable name="reference.yaw" valueReference="66" causality="parameter" variability="tunable" initial="exact" description="Desired yaw psi_d">
+    <!-- index 67 --><ScalarVariable name="gains.k_x" valueReference="66" causality="parameter" variability="tunable" initial="exact" description="Bandwidth k_X of the filter for the disturbance-aware model's load constant c_L (design.md 9)">
+      <Real unit="1/s" start="10.0" min="0.0"/>
+    </ScalarVariable>
+    <!-- index 68 --><ScalarVariable name="gains.k_y" valueReference="67" causality="parameter" variability="tunable" initial="exact" description="Bandwidth k_Y of the filter for the disturbance-aware model's cable constant c_C (design.md 9)">
+      <Real unit="1/s" start="10.0" min="0.0"/>
+    </ScalarVariable>
+    <!-- index 69 --><ScalarVariable name="reference.yaw" valueReference="68" causality="parameter" variability="tunable" initial="exact" description="Desired yaw psi_d">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
-    <!-- index 68 --><ScalarVariable name="control.period" valueReference="67" causality="parameter" variability="fixed" initial="exact" description="Control period: the law is sampled on the grid startTime + k*period inside each doStep">
+    <!-- index 70 --><ScalarVariable name="control.period" valueReference="69" causality="parameter" variability="fixed" initial="exact" description="Control period: the law is sampled on the grid startTime + k*period inside each doStep">
       <Real unit="s" start="0.001" min="0.0"/>
     </ScalarVariable>
-    <!-- index 69 --><ScalarVariable name="reference.source" valueReference="68" causality="parameter" variability="fixed" initial="exact" description="0: the built-in trajectory (trajectory.*); 1: the reference.* inputs">
+    <!-- index 71 --><ScalarVariable name="reference.source" valueReference="70" causality="parameter" variability="fixed" initial="exact" description="0: the built-in trajectory (trajectory.*); 1: the reference.* inputs">
       <Integer start="0" min="0" max="1"/>
     </ScalarVariable>
-    <!-- index 70 --><ScalarVariable name="trajectory.kind" valueReference="69" causality="parameter" variability="fixed" initial="exact" description="Built-in trajectory: 0 hover at offset; 1 line offset + velocity*t; 2 spherical Lissajous (26) + offset; 3 the Sec. VII-B4 curve + offset">
+    <!-- index 72 --><ScalarVariable name="trajectory.kind" valueReference="71" causality="parameter" variability="fixed" initial="exact" description="Built-in trajectory: 0 hover at offset; 1 line offset + velocity*t; 2 spherical Lissajous (26) + offset; 3 the Sec. VII-B4 curve + offset">
       <Integer start="2" min="0" max="3"/>
     </ScalarVariable>
-    <!-- index 71 --><ScalarVariable name="trajectory.speed" valueReference="70" causality="parameter" variability="fixed" initial="exact" description="Speed v_d along the Lissajous or Sec. VII-B4 curve">
+    <!-- index 73 --><ScalarVariable name="trajectory.speed" valueReference="72" causality="parameter" variability="fixed" initial="exact" description="Speed v_d along the Lissajous or Sec. VII-B4 curve">
       <Real unit="m/s" start="0.5" min="0.0"/>
     </ScalarVariable>
-    <!-- index 72 --><ScalarVariable name="trajectory.offset[1]" valueReference="71" causality="parameter" variability="fixed" initial="exact" description="Trajectory offset (hover point, line start), inertial frame, e3 down, component 1">
+    <!-- index 74 --><ScalarVariable name="trajectory.offset[1]" valueReference="73" causality="parameter" variability="fixed" initial="exact" description="Trajectory offset (hover point, line start), inertial frame, e3 down, component 1">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 73 --><ScalarVariable name="trajectory.offset[2]" valueReference="72" causality="parameter" variability="fixed" initial="exact" description="Trajectory offset (hover point, line start), inertial frame, e3 down, component 2">
+    <!-- index 75 --><ScalarVariable name="trajectory.offset[2]" valueReference="74" causality="parameter" variability="fixed" initial="exact" description="Trajectory offset (hover point, line start), inertial frame, e3 down, component 2">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 74 --><ScalarVariable name="trajectory.offset[3]" valueReference="73" causality="parameter" variability="fixed" initial="exact" description="Trajectory offset (hover point, line start), inertial frame, e3 down, component 3">
+    <!-- index 76 --><ScalarVariable name="trajectory.offset[3]" valueReference="75" causality="parameter" variability="fixed" initial="exact" description="Trajectory offset (hover point, line start), inertial frame, e3 down, component 3">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 75 --><ScalarVariable name="trajectory.velocity[1]" valueReference="74" causality="parameter" variability="fixed" initial="exact" description="Line velocity, inertial frame, e3 down, component 1">
+    <!-- index 77 --><ScalarVariable name="trajectory.velocity[1]" valueReference="76" causality="parameter" variability="fixed" initial="exact" description="Line velocity, inertial frame, e3 down, component 1">
       <Real unit="m/s" start="0.0"/>
     </ScalarVariable>
-    <!-- index 76 --><ScalarVariable name="trajectory.velocity[2]" valueReference="75" causality="parameter" variability="fixed" initial="exact" description="Line velocity, inertial frame, e3 down, component 2">
+    <!-- index 78 --><ScalarVariable name="trajectory.velocity[2]" valueReference="77" causality="parameter" variability="fixed" initial="exact" description="Line velocity, inertial frame, e3 down, component 2">
       <Real unit="m/s" start="1.0"/>
     </ScalarVariable>
-    <!-- index 77 --><ScalarVariable name="trajectory.velocity[3]" valueReference="76" causality="parameter" variability="fixed" initial="exact" description="Line velocity, inertial frame, e3 down, component 3">
+    <!-- index 79 --><ScalarVariable name="trajectory.velocity[3]" valueReference="78" causality="parameter" variability="fixed" initial="exact" description="Line velocity, inertial frame, e3 down, component 3">
       <Real unit="m/s" start="0.0"/>
     </ScalarVariable>
-    <!-- index 78 --><ScalarVariable name="options.derivatives" valueReference="77" causality="parameter" variability="fixed" initial="exact" description="0: exact derivatives along the closed-loop model (design.md 8); 1: the paper's nominal definition (unstable, for comparison); 2: backward differences low-passed at options.numdiff_cutoff (the ude-numdiff baseline)">
-      <Integer start="0" min="0" max="2"/>
+    <!-- index 80 --><ScalarVariable name="options.derivatives" valueReference="79" causality="parameter" variability="fixed" initial="exact" description="0: exact derivatives along the disturbance-aware closed-loop model (design.md 9, filters gains.k_x, gains.k_y); 1: the paper's nominal definition (unstable, for comparison); 2: backward differences low-passed at options.numdiff_cutoff (the ude-numdiff baseline); 3: exact derivatives along the disturbance-free closed-loop model (design.md 8)">
+      <Integer start="0" min="0" max="3"/>
     </ScalarVariable>
-    <!-- index 79 --><ScalarVariable name="options.numdiff_cutoff" valueReference="78" causality="parameter" variability="fixed" initial="exact" description="Cut-off of the first-order low-pass on each numerical derivative (options.derivatives = 2)">
-      <Real unit="Hz" start="20.0" min="0.0"/>
+    <!-- index 81 --><ScalarVariable name="options.numdiff_cutoff" valueReference="80" causality="parameter" variability="fixed" initial="exact" description="Cut-off of the first-order low-pass on each numerical derivative (options.derivatives = 2)">
+      <Real unit="Hz" start="5.0" min="0.0"/>
     </ScalarVariable>
-    <!-- index 80 --><ScalarVariable name="options.cable_feedforward" valueReference="79" causality="parameter" variability="fixed" initial="exact" description="Coefficient of n_d in W: 0: 1 as (17) implies; 1: k_n as (20) prints">
+    <!-- index 82 --><ScalarVariable name="options.cable_feedforward" valueReference="81" causality="parameter" variability="fixed" initial="exact" description="Coefficient of n_d in W: 0: 1 as (17) implies; 1: k_n as (20) prints">
       <Integer start="0" min="0" max="1"/>
     </ScalarVariable>
-    <!-- index 81 --><ScalarVariable name="controller.law" valueReference="80" causality="parameter" variability="fixed" initial="exact" description="0: the UDE law (gains.*, options.*); 1: the geometric baseline of Sreenath, Lee and Kumar, CDC 2013 (geometric.*)">
+    <!-- index 83 --><ScalarVariable name="controller.law" valueReference="82" causality="parameter" variability="fixed" initial="exact" description="0: the UDE law (gains.*, options.*); 1: the geometric baseline of Sreenath, Lee and Kumar, CDC 2013 (geometric.*)">
       <Integer start="0" min="0" max="1"/>
     </ScalarVariable>
-    <!-- index 82 --><ScalarVariable name="geometric.k_x" valueReference="81" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: load position gain k_x">
+    <!-- index 84 --><ScalarVariable name="geometric.k_x" valueReference="83" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: load position gain k_x">
       <Real unit="N/m" start="0.52" min="0.0"/>
     </ScalarVariable>
-    <!-- index 83 --><ScalarVariable name="geometric.k_v" valueReference="82" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: load velocity gain k_v">
+    <!-- index 85 --><ScalarVariable name="geometric.k_v" valueReference="84" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: load velocity gain k_v">
       <Real unit="N.s/m" start="0.52" min="0.0"/>
     </ScalarVariable>
-    <!-- index 84 --><ScalarVariable name="geometric.k_q" valueReference="83" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: cable direction gain k_q">
+    <!-- index 86 --><ScalarVariable name="geometric.k_q" valueReference="85" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: cable direction gain k_q">
       <Real unit="N" start="8.064" min="0.0"/>
     </ScalarVariable>
-    <!-- index 85 --><ScalarVariable name="geometric.k_omega" valueReference="84" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: cable rate gain k_omega">
+    <!-- index 87 --><ScalarVariable name="geometric.k_omega" valueReference="86" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: cable rate gain k_omega">
       <Real unit="N.s" start="2.016" min="0.0"/>
     </ScalarVariable>
-    <!-- index 86 --><ScalarVariable name="geometric.k_r" valueReference="85" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: attitude gain k_R of the body-rate command">
+    <!-- index 88 --><ScalarVariable name="geometric.k_r" valueReference="87" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: attitude gain k_R of the body-rate command">
       <Real unit="1/s" start="10.0" min="0.0"/>
     </ScalarVariable>
   </ModelVariables>

@@ -58,24 +58,52 @@ fn geometric_steady_error_under_a_wrong_load_mass_is_the_mass_error_over_k_x() {
     assert!(ude.last().unwrap().load_error < 1e-4);
 }
 
-/// The README's advice for an uncertain load mass: told 0.03 kg with a true 0.075 kg, the UDE
-/// law at the paper's bandwidth (`k_L = k_C = 10`) diverges on the disturbance-free Lissajous,
-/// and at half the bandwidth it tracks to a few millimetres.
+/// An uncertain load mass (design.md §9): told 0.03 kg, the law with the disturbance-free
+/// derivative model (§8) at the paper's bandwidth (`k_L = k_C = 10`) diverges on the
+/// disturbance-free Lissajous with a true 0.075 kg and flies at half the bandwidth; the
+/// disturbance-aware model (the default) flies at the paper's bandwidth up to a load five times
+/// heavier than believed.
 #[test]
-fn halving_the_ude_bandwidth_tolerates_a_load_two_and_a_half_times_heavier_than_believed() {
-    let wrong = ["controller.model.m_l=0.03", "plant.model.m_l=0.075"];
-    let (paper, _) = run("sim-lissajous-nodist", &wrong);
-    assert!(paper.diverged, "k = 10 flew: {} m", paper.mean_load_error_m);
-    let slow = [
-        &wrong[..],
-        &["controller.gains.k_l=5", "controller.gains.k_c=5"],
-    ]
-    .concat();
-    let (half, _) = run("sim-lissajous-nodist", &slow);
-    assert!(!half.diverged, "{:?}", half.divergence_reason);
-    assert!(
-        half.mean_load_error_m < 0.01,
-        "k = 5: {} m",
-        half.mean_load_error_m
+fn the_disturbance_aware_model_tolerates_a_load_five_times_heavier_than_believed() {
+    let told = "controller.model.m_l=0.03";
+    let free = "controller.kind=\"ude-disturbance-free\"";
+    let (free_10, _) = run(
+        "sim-lissajous-nodist",
+        &[told, free, "plant.model.m_l=0.075"],
     );
+    assert!(
+        free_10.diverged,
+        "k = 10 flew: {} m",
+        free_10.mean_load_error_m
+    );
+    let slow = [
+        told,
+        free,
+        "plant.model.m_l=0.075",
+        "controller.gains.k_l=5",
+        "controller.gains.k_c=5",
+    ];
+    let (free_5, _) = run("sim-lissajous-nodist", &slow);
+    assert!(!free_5.diverged, "{:?}", free_5.divergence_reason);
+    assert!(
+        free_5.mean_load_error_m < 0.01,
+        "k = 5: {} m",
+        free_5.mean_load_error_m
+    );
+    for (true_m_l, bound) in [("0.075", 0.015), ("0.15", 0.04)] {
+        let (aware, _) = run(
+            "sim-lissajous-nodist",
+            &[told, &format!("plant.model.m_l={true_m_l}")],
+        );
+        assert!(
+            !aware.diverged,
+            "true {true_m_l} kg: {:?}",
+            aware.divergence_reason
+        );
+        assert!(
+            aware.mean_load_error_m < bound,
+            "true {true_m_l} kg: {} m",
+            aware.mean_load_error_m
+        );
+    }
 }

@@ -28,18 +28,25 @@ fn assert_healthy(s: &Summary) {
     );
 }
 
-const NO_UDE: [&str; 2] = ["controller.gains.k_l=0", "controller.gains.k_c=0"];
+/// Every UDE off: the law's two and the disturbance-aware derivative model's two.
+const NO_UDE: [&str; 4] = [
+    "controller.gains.k_l=0",
+    "controller.gains.k_c=0",
+    "controller.gains.k_x=0",
+    "controller.gains.k_y=0",
+];
 
 #[test]
 fn lissajous_with_disturbances_is_within_the_papers_error_and_the_ude_buys_3x() {
     for v in ["0.5", "1.0"] {
         let speed = format!("trajectory.v_d={v}");
         let (ude, _) = run("sim-lissajous", &[&speed]);
-        let (nominal, _) = run("sim-lissajous", &[&speed, NO_UDE[0], NO_UDE[1]]);
+        let (nominal, _) = run("sim-lissajous", &[&[speed.as_str()], &NO_UDE[..]].concat());
         assert_healthy(&ude);
         assert_healthy(&nominal);
+        // paper 1.9 cm; design.md §9's disturbance-aware derivatives bring it under 1 cm
         assert!(
-            ude.mean_load_error_m <= 0.019,
+            ude.mean_load_error_m <= 0.010,
             "v_d={v}: mean load error {} m (paper 1.9 cm)",
             ude.mean_load_error_m
         );
@@ -58,8 +65,9 @@ fn line_with_disturbances_is_within_bounds_and_the_ude_buys_3x() {
     let (nominal, _) = run("sim-line", &NO_UDE);
     assert_healthy(&ude);
     assert_healthy(&nominal);
+    // paper 0.6 cm; 1.28 cm with the disturbance-free derivative model
     assert!(
-        ude.mean_load_error_m <= 0.020,
+        ude.mean_load_error_m <= 0.010,
         "mean load error {} m",
         ude.mean_load_error_m
     );

@@ -156,16 +156,35 @@ fn geometric_law_through_the_c_abi_is_bit_identical_to_the_in_process_controller
     );
 }
 
+/// The UDE law with the derivative model `options.derivatives = value`, in process.
+fn ude_with(derivatives: controller::DerivativeModel) -> UdeController {
+    let mut p = UdeParams::default();
+    p.options.derivatives = derivatives;
+    UdeController::new(p)
+}
+
 #[test]
 fn numerical_derivatives_through_the_c_abi_are_bit_identical_to_the_in_process_controller() {
-    let mut p = UdeParams::default();
-    p.options.derivatives = controller::DerivativeModel::Numerical;
-    // without the Brownian forces: with them ude-numdiff diverges (see the README)
+    let mut ctl = ude_with(controller::DerivativeModel::Numerical);
+    closed_loop_matches_in_process(&[(ix().option_derivatives, 2)], &mut ctl, 0.05);
+}
+
+#[test]
+fn disturbance_free_derivatives_through_the_c_abi_are_bit_identical_to_the_in_process_controller() {
+    let mut ctl = ude_with(controller::DerivativeModel::DisturbanceFree);
+    closed_loop_matches_in_process(&[(ix().option_derivatives, 3)], &mut ctl, 0.05);
+}
+
+#[test]
+fn paper_derivatives_through_the_c_abi_are_bit_identical_to_the_in_process_controller() {
+    // the paper's printed definition diverges (after about 3 s): compare the first 2 s
+    let mut ctl = ude_with(controller::DerivativeModel::PaperNominal);
     closed_loop_matches_in_process_with(
-        &[(ix().option_derivatives, 2)],
-        &mut UdeController::new(p),
-        false,
-        1e-3,
+        &[(ix().option_derivatives, 1)],
+        &mut ctl,
+        true,
+        None,
+        2000,
     );
 }
 
@@ -173,15 +192,17 @@ fn numerical_derivatives_through_the_c_abi_are_bit_identical_to_the_in_process_c
 /// disturbances, against `ctl` in process on a second copy of the same plant; the FMU's load
 /// error at the end must be under `bound` [m].
 fn closed_loop_matches_in_process(integers: &[(usize, i32)], ctl: &mut dyn Controller, bound: f64) {
-    closed_loop_matches_in_process_with(integers, ctl, true, bound)
+    closed_loop_matches_in_process_with(integers, ctl, true, Some(bound), 20_000)
 }
 
-/// As [`closed_loop_matches_in_process`], with the Brownian forces on or off.
+/// As [`closed_loop_matches_in_process`], with the Brownian forces on or off, for `steps` steps,
+/// and the final error checked against `bound` where one is given.
 fn closed_loop_matches_in_process_with(
     integers: &[(usize, i32)],
     ctl: &mut dyn Controller,
     brownian: bool,
-    bound: f64,
+    bound: Option<f64>,
+    steps: usize,
 ) {
     let lib = lib();
     let inst = HostInstance::new(&lib, "a", &guid(), false).unwrap();
@@ -201,7 +222,7 @@ fn closed_loop_matches_in_process_with(
     .build();
     let mut plant = PaperPlant::new(ModelParams::default(), &InitialState::default());
     let mut dist = Disturbances::new(&config);
-    for i in 0..20_000 {
+    for i in 0..steps {
         let t = i as f64 * H;
         let mut m = plant.measurement();
         m.attitude = attitude_from_quaternion(quaternion_from_attitude(&m.attitude)).unwrap();
@@ -225,9 +246,11 @@ fn closed_loop_matches_in_process_with(
         "the two plants ended in different states"
     );
     // and it tracked: the error is small at the end
-    let mut e = [0.0];
-    inst.get_real(&[ix().e_p_norm as u32], &mut e);
-    assert!(e[0] < bound, "load error {} m after 20 s", e[0]);
+    if let Some(bound) = bound {
+        let mut e = [0.0];
+        inst.get_real(&[ix().e_p_norm as u32], &mut e);
+        assert!(e[0] < bound, "load error {} m after {steps} steps", e[0]);
+    }
 }
 
 fn expect_error(inst: &HostInstance, status: c_int, want: c_int, needle: &str) {
@@ -450,6 +473,31 @@ fn garbage_fmu_state_is_refused() {
     assert!(st.is_null());
 }
 
+#[test]
+fn a_state_of_an_older_format_version_is_refused_with_its_version() {
+    let lib = lib();
+    let (inst, mut rig) = running(&lib);
+    rig.step(&inst);
+    let mut st: *mut std::ffi::c_void = std::ptr::null_mut();
+    let mut size = 0;
+    let mut bytes = unsafe {
+        assert_eq!((lib.get_fmu_state)(inst.c, &mut st), OK);
+        assert_eq!((lib.serialized_size)(inst.c, st, &mut size), OK);
+        let mut bytes = vec![0 as std::ffi::c_char; size];
+        assert_eq!((lib.serialize)(inst.c, st, bytes.as_mut_ptr(), size), OK);
+        assert_eq!((lib.free_fmu_state)(inst.c, &mut st), OK);
+        bytes
+    };
+    // the format version follows the 8-byte magic: make it the previous one
+    for (b, v) in bytes[8..12].iter_mut().zip(2u32.to_le_bytes()) {
+        *b = v as std::ffi::c_char;
+    }
+    let mut restored: *mut std::ffi::c_void = std::ptr::null_mut();
+    let s = unsafe { (lib.deserialize)(inst.c, bytes.as_ptr(), size, &mut restored) };
+    expect_error(&inst, s, ERROR, "state format version 2");
+    assert!(restored.is_null());
+}
+
 fn run_alone(lib: &FmiLibrary, seed: u64, steps: usize) -> Vec<[f64; 4]> {
     let inst = HostInstance::new(lib, "alone", &guid(), false).unwrap();
     let mut rig = Rig::new(seed);
@@ -499,6 +547,7 @@ fn state_get_set_and_serialize_round_trips_continue_bit_identically() {
 #[test]
 fn state_round_trips_carry_the_numerical_differentiator_and_the_geometric_law() {
     state_round_trips(&[(ix().option_derivatives, 2)]);
+    state_round_trips(&[(ix().option_derivatives, 3)]);
     state_round_trips(&[(ix().law, 1)]);
 }
 
