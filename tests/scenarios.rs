@@ -48,9 +48,9 @@ fn dotted_overrides_reach_nested_fields() {
 
 #[test]
 fn unknown_key_is_an_error_that_names_it() {
-    let e = scenario::load("sim-lissajous", &sets(&["controller.gains.k_x=5"])).unwrap_err();
+    let e = scenario::load("sim-lissajous", &sets(&["controller.gains.k_z=5"])).unwrap_err();
     assert!(
-        e.contains("controller.gains.k_x") && e.contains("k_l"),
+        e.contains("controller.gains.k_z") && e.contains("k_l"),
         "{e}"
     );
 }
