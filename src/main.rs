@@ -176,7 +176,7 @@ fn main() -> ExitCode {
                 .and_then(|s| s["scenario"].as_str().map(str::to_string))
                 .unwrap_or_else(|| dir.display().to_string());
             let result = qsls::plot::Table::read_csv(&dir.join("timeseries.csv"))
-                .and_then(|t| qsls::plot::plot_run(&t, window, &title, &dir));
+                .and_then(|t| qsls::plot::plot_run(&t, window, &title, &dir, None));
             match result {
                 Ok(files) => {
                     for f in files {

@@ -262,12 +262,15 @@ fn xyz_reference(
         .collect())
 }
 
-/// All plots of a run into `dir`; returns the files written.
+/// All plots of a run into `dir`; returns the files written. With `disturbance_free`, the same
+/// scenario flown with the disturbance-free derivative model, its estimates are drawn beside the
+/// run's own (`qsls validate --compare`).
 pub fn plot_run(
     t: &Table,
     window: [f64; 2],
     title: &str,
     dir: &Path,
+    disturbance_free: Option<&Table>,
 ) -> Result<Vec<PathBuf>, String> {
     std::fs::create_dir_all(dir).map_err(err)?;
     let time = t.col("t_s")?;
@@ -336,6 +339,21 @@ pub fn plot_run(
         "external-force part of Delta_L",
     )?);
     let mut cable = xyz(t, "delta_c_hat", "rad_s2", "Delta_C-hat")?;
+    if let Some(free) = disturbance_free {
+        let label = "(disturbance-free model)";
+        load.extend(xyz(
+            free,
+            "delta_l_hat",
+            "m_s2",
+            &format!("Delta_L-hat {label}"),
+        )?);
+        cable.extend(xyz(
+            free,
+            "delta_c_hat",
+            "rad_s2",
+            &format!("Delta_C-hat {label}"),
+        )?);
+    }
     cable.extend(xyz_reference(
         t,
         "delta_c_external",

@@ -284,21 +284,32 @@ pub fn validate(
         })
         .collect();
     bar.finish_and_clear();
+    let results: Vec<(Scenario, Role, RunOutput)> =
+        results.into_iter().collect::<Result<_, _>>()?;
+    // the disturbance-free runs' estimates go into the main runs' estimates plots
+    let free_runs: std::collections::HashMap<String, Table> = results
+        .iter()
+        .filter(|(_, role, _)| *role == Role::Compare(ControllerKind::UdeDisturbanceFree))
+        .map(|(s, _, run)| (s.name.clone(), Table::from_samples(&run.samples)))
+        .collect();
     let mut rows: Vec<Row> = Vec::new();
     let mut extra = Vec::new();
-    for r in results {
-        let (s, role, run) = r?;
+    for (s, role, run) in results {
         if role != Role::Main {
             extra.push((s.name.clone(), role, run.summary));
             continue;
         }
         let dir = out.join(&s.name);
         write_run(&dir, &run).map_err(|e| format!("cannot write {}: {e}", dir.display()))?;
+        let free = (run.summary.controller == ControllerKind::Ude.name())
+            .then(|| free_runs.get(&s.name))
+            .flatten();
         plot_run(
             &Table::from_samples(&run.samples),
             s.window_s,
             &s.name,
             &dir,
+            free,
         )?;
         rows.push(Row {
             checks: checks(&s, &run),

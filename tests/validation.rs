@@ -1,5 +1,6 @@
 //! `qsls validate`: the paper's experiments as scenarios, held to the paper's numbers (issue 5).
 
+use qsls::scenario::ControllerKind;
 use qsls::validate::validate;
 
 #[test]
@@ -36,7 +37,7 @@ fn validation_holds_the_papers_experimental_results_and_comparison_and_writes_th
             "{name}: MuJoCo {a} vs rigid {b}"
         );
     }
-    for name in ["exp-strikes", "exp-wind"] {
+    for name in ["exp-strikes", "exp-wind", "hover-force"] {
         let r = row(name);
         assert!(!r.checks.is_empty());
         for c in &r.checks {
@@ -47,14 +48,29 @@ fn validation_holds_the_papers_experimental_results_and_comparison_and_writes_th
     // experiment: the UDE's error is below each baseline's (a divergence counts as worse).
     for r in &report.rows {
         let kinds: Vec<&str> = r.compare.iter().map(|(k, _)| k.name()).collect();
-        assert_eq!(kinds, ["nominal", "ude-numdiff", "ude-paper", "geometric"]);
+        assert_eq!(
+            kinds,
+            [
+                "ude-disturbance-free",
+                "nominal",
+                "ude-numdiff",
+                "ude-paper",
+                "geometric"
+            ]
+        );
         for (k, s) in &r.compare {
             assert_eq!(s.controller, k.name());
         }
     }
+    // (the same law with the other derivative model is not one of the paper's baselines: it
+    // does better here, see the README)
     for name in ["exp-lissajous-0.5", "exp-lissajous-1.0"] {
         let r = row(name);
-        for (k, s) in &r.compare {
+        let baselines = r
+            .compare
+            .iter()
+            .filter(|(k, _)| *k != ControllerKind::UdeDisturbanceFree);
+        for (k, s) in baselines {
             assert!(
                 s.diverged || s.mean_load_error_m > 3.0 * r.summary.mean_load_error_m,
                 "{name}: {} {} m vs ude {} m",
@@ -65,7 +81,9 @@ fn validation_holds_the_papers_experimental_results_and_comparison_and_writes_th
         }
     }
     assert_eq!(row("exp-strikes").checks.len(), 4);
-    assert_eq!(row("exp-wind").checks.len(), 6);
+    // 2 signs, 2 estimates within 10 % of the external-force part, 4 recoveries
+    assert_eq!(row("exp-wind").checks.len(), 8);
+    assert_eq!(row("hover-force").checks.len(), 1);
     let md = std::fs::read_to_string(dir.join("report.md")).unwrap();
     assert!(md.contains("| exp-wind |") && md.contains("Cross-check"));
     assert!(
