@@ -162,14 +162,14 @@ fn estimate_checks(s: &Scenario, out: &RunOutput) -> Vec<Check> {
         .iter()
         .map(|w| (format!("wind {:?} m/s", w.velocity_m_s), w.from_s, w.to_s))
         .collect();
-    if d.constant_load_n != [0.0; 3] || d.constant_quad_n != [0.0; 3] {
+    let constant_force = d.constant_load_n != [0.0; 3] || d.constant_quad_n != [0.0; 3];
+    if constant_force {
         let what = format!(
             "constant force {:?} N on the load, {:?} N on the quadrotor",
             d.constant_load_n, d.constant_quad_n
         );
         phases.push((what, 0.0, s.duration_s));
     }
-    let constant_force = d.constant_load_n != [0.0; 3] || d.constant_quad_n != [0.0; 3];
     let calm = |from: f64, to: f64| {
         from >= 0.0 && !constant_force && d.wind.iter().all(|w| w.to_s <= from || w.from_s >= to)
     };
