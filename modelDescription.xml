@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QslsUdeController" guid="{459b5041-65a4-6ed4-5219-58b5b70b5537}" description="UDE-based robust controller for a quadrotor with a cable-slung load: measured load and quadrotor states in, thrust and body-rate command out" generationTool="qsls-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="QslsUdeController" guid="{dfd1208a-0860-11ce-050e-33ea80aa69e4}" description="UDE-based robust controller for a quadrotor with a cable-slung load: measured load and quadrotor states in, thrust and body-rate command out" generationTool="qsls-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="QslsUdeController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -20,6 +20,46 @@
     <Unit name="rad/s"><BaseUnit s="-1" rad="1"/></Unit>
     <Unit name="rad/s2"><BaseUnit s="-2" rad="1"/></Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="ReferenceSource">
+      <Enumeration>
+        <Item name="builtin" value="0" description="the built-in trajectory (trajectory.*)"/>
+        <Item name="inputs" value="1" description="the reference.* inputs"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="TrajectoryKind">
+      <Enumeration>
+        <Item name="hover" value="0" description="hover at the offset"/>
+        <Item name="line" value="1" description="the line offset + velocity t"/>
+        <Item name="lissajous" value="2" description="the spherical Lissajous (26) at the speed, plus the offset"/>
+        <Item name="figure-eight" value="3" description="the Sec. VII-B4 curve at the speed, plus the offset"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="DerivativeModel">
+      <Enumeration>
+        <Item name="disturbance-aware" value="0" description="exact derivatives along the disturbance-aware closed-loop model (filters gains.k_x, gains.k_y)"/>
+        <Item name="paper-nominal" value="1" description="the paper's nominal definition (unstable, for comparison)"/>
+        <Item name="numerical" value="2" description="backward differences low-passed at options.numdiff_cutoff_hz (the ude-numdiff baseline)"/>
+        <Item name="disturbance-free" value="3" description="exact derivatives along the disturbance-free closed-loop model"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="CableFeedforward">
+      <Enumeration>
+        <Item name="unit" value="0" description="coefficient 1 of n_d in W, as the Lyapunov derivative (17) implies"/>
+        <Item name="k-n" value="1" description="coefficient k_n of n_d in W, as (20) prints"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="LawKind">
+      <Enumeration>
+        <Item name="ude" value="0" description="the UDE law of Sec. IV, derivatives along options.derivatives (default disturbance-aware)"/>
+        <Item name="ude-disturbance-free" value="1" description="the UDE law, derivatives along the disturbance-free model"/>
+        <Item name="nominal" value="2" description="the same backstepping law without any UDE (k_L = k_C = k_X = k_Y = 0)"/>
+        <Item name="ude-numdiff" value="3" description="the UDE law with numerically differentiated F_xd, omega_d, r_d, as [29] does"/>
+        <Item name="ude-paper" value="4" description="the UDE law with the paper's printed derivative definition (unstable)"/>
+        <Item name="geometric" value="5" description="the geometric controller of Sreenath, Lee and Kumar, CDC 2013 (geometric.*)"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Life-cycle events: initialisation, reset, termination"/>
     <Category name="logStatusWarning" description="Calls that return fmi2Warning"/>
@@ -77,58 +117,58 @@
     <!-- index 16 --><ScalarVariable name="quad.attitude[4]" valueReference="15" causality="input" variability="continuous" description="Quadrotor attitude quaternion [w, x, y, z], body to inertial, component 4">
       <Real start="0.0"/>
     </ScalarVariable>
-    <!-- index 17 --><ScalarVariable name="reference.position[1]" valueReference="16" causality="input" variability="continuous" description="External load reference: time derivative 0 of p_d (used when reference.source = 1), inertial frame, e3 down, component 1">
+    <!-- index 17 --><ScalarVariable name="reference.position[1]" valueReference="16" causality="input" variability="continuous" description="External load reference: time derivative 0 of p_d (used when reference.source = inputs), inertial frame, e3 down, component 1">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 18 --><ScalarVariable name="reference.position[2]" valueReference="17" causality="input" variability="continuous" description="External load reference: time derivative 0 of p_d (used when reference.source = 1), inertial frame, e3 down, component 2">
+    <!-- index 18 --><ScalarVariable name="reference.position[2]" valueReference="17" causality="input" variability="continuous" description="External load reference: time derivative 0 of p_d (used when reference.source = inputs), inertial frame, e3 down, component 2">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 19 --><ScalarVariable name="reference.position[3]" valueReference="18" causality="input" variability="continuous" description="External load reference: time derivative 0 of p_d (used when reference.source = 1), inertial frame, e3 down, component 3">
+    <!-- index 19 --><ScalarVariable name="reference.position[3]" valueReference="18" causality="input" variability="continuous" description="External load reference: time derivative 0 of p_d (used when reference.source = inputs), inertial frame, e3 down, component 3">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 20 --><ScalarVariable name="reference.velocity[1]" valueReference="19" causality="input" variability="continuous" description="External load reference: time derivative 1 of p_d (used when reference.source = 1), inertial frame, e3 down, component 1">
+    <!-- index 20 --><ScalarVariable name="reference.velocity[1]" valueReference="19" causality="input" variability="continuous" description="External load reference: time derivative 1 of p_d (used when reference.source = inputs), inertial frame, e3 down, component 1">
       <Real unit="m/s" start="0.0"/>
     </ScalarVariable>
-    <!-- index 21 --><ScalarVariable name="reference.velocity[2]" valueReference="20" causality="input" variability="continuous" description="External load reference: time derivative 1 of p_d (used when reference.source = 1), inertial frame, e3 down, component 2">
+    <!-- index 21 --><ScalarVariable name="reference.velocity[2]" valueReference="20" causality="input" variability="continuous" description="External load reference: time derivative 1 of p_d (used when reference.source = inputs), inertial frame, e3 down, component 2">
       <Real unit="m/s" start="0.0"/>
     </ScalarVariable>
-    <!-- index 22 --><ScalarVariable name="reference.velocity[3]" valueReference="21" causality="input" variability="continuous" description="External load reference: time derivative 1 of p_d (used when reference.source = 1), inertial frame, e3 down, component 3">
+    <!-- index 22 --><ScalarVariable name="reference.velocity[3]" valueReference="21" causality="input" variability="continuous" description="External load reference: time derivative 1 of p_d (used when reference.source = inputs), inertial frame, e3 down, component 3">
       <Real unit="m/s" start="0.0"/>
     </ScalarVariable>
-    <!-- index 23 --><ScalarVariable name="reference.acceleration[1]" valueReference="22" causality="input" variability="continuous" description="External load reference: time derivative 2 of p_d (used when reference.source = 1), inertial frame, e3 down, component 1">
+    <!-- index 23 --><ScalarVariable name="reference.acceleration[1]" valueReference="22" causality="input" variability="continuous" description="External load reference: time derivative 2 of p_d (used when reference.source = inputs), inertial frame, e3 down, component 1">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <!-- index 24 --><ScalarVariable name="reference.acceleration[2]" valueReference="23" causality="input" variability="continuous" description="External load reference: time derivative 2 of p_d (used when reference.source = 1), inertial frame, e3 down, component 2">
+    <!-- index 24 --><ScalarVariable name="reference.acceleration[2]" valueReference="23" causality="input" variability="continuous" description="External load reference: time derivative 2 of p_d (used when reference.source = inputs), inertial frame, e3 down, component 2">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <!-- index 25 --><ScalarVariable name="reference.acceleration[3]" valueReference="24" causality="input" variability="continuous" description="External load reference: time derivative 2 of p_d (used when reference.source = 1), inertial frame, e3 down, component 3">
+    <!-- index 25 --><ScalarVariable name="reference.acceleration[3]" valueReference="24" causality="input" variability="continuous" description="External load reference: time derivative 2 of p_d (used when reference.source = inputs), inertial frame, e3 down, component 3">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <!-- index 26 --><ScalarVariable name="reference.jerk[1]" valueReference="25" causality="input" variability="continuous" description="External load reference: time derivative 3 of p_d (used when reference.source = 1), inertial frame, e3 down, component 1">
+    <!-- index 26 --><ScalarVariable name="reference.jerk[1]" valueReference="25" causality="input" variability="continuous" description="External load reference: time derivative 3 of p_d (used when reference.source = inputs), inertial frame, e3 down, component 1">
       <Real unit="m/s3" start="0.0"/>
     </ScalarVariable>
-    <!-- index 27 --><ScalarVariable name="reference.jerk[2]" valueReference="26" causality="input" variability="continuous" description="External load reference: time derivative 3 of p_d (used when reference.source = 1), inertial frame, e3 down, component 2">
+    <!-- index 27 --><ScalarVariable name="reference.jerk[2]" valueReference="26" causality="input" variability="continuous" description="External load reference: time derivative 3 of p_d (used when reference.source = inputs), inertial frame, e3 down, component 2">
       <Real unit="m/s3" start="0.0"/>
     </ScalarVariable>
-    <!-- index 28 --><ScalarVariable name="reference.jerk[3]" valueReference="27" causality="input" variability="continuous" description="External load reference: time derivative 3 of p_d (used when reference.source = 1), inertial frame, e3 down, component 3">
+    <!-- index 28 --><ScalarVariable name="reference.jerk[3]" valueReference="27" causality="input" variability="continuous" description="External load reference: time derivative 3 of p_d (used when reference.source = inputs), inertial frame, e3 down, component 3">
       <Real unit="m/s3" start="0.0"/>
     </ScalarVariable>
-    <!-- index 29 --><ScalarVariable name="reference.snap[1]" valueReference="28" causality="input" variability="continuous" description="External load reference: time derivative 4 of p_d (used when reference.source = 1), inertial frame, e3 down, component 1">
+    <!-- index 29 --><ScalarVariable name="reference.snap[1]" valueReference="28" causality="input" variability="continuous" description="External load reference: time derivative 4 of p_d (used when reference.source = inputs), inertial frame, e3 down, component 1">
       <Real unit="m/s4" start="0.0"/>
     </ScalarVariable>
-    <!-- index 30 --><ScalarVariable name="reference.snap[2]" valueReference="29" causality="input" variability="continuous" description="External load reference: time derivative 4 of p_d (used when reference.source = 1), inertial frame, e3 down, component 2">
+    <!-- index 30 --><ScalarVariable name="reference.snap[2]" valueReference="29" causality="input" variability="continuous" description="External load reference: time derivative 4 of p_d (used when reference.source = inputs), inertial frame, e3 down, component 2">
       <Real unit="m/s4" start="0.0"/>
     </ScalarVariable>
-    <!-- index 31 --><ScalarVariable name="reference.snap[3]" valueReference="30" causality="input" variability="continuous" description="External load reference: time derivative 4 of p_d (used when reference.source = 1), inertial frame, e3 down, component 3">
+    <!-- index 31 --><ScalarVariable name="reference.snap[3]" valueReference="30" causality="input" variability="continuous" description="External load reference: time derivative 4 of p_d (used when reference.source = inputs), inertial frame, e3 down, component 3">
       <Real unit="m/s4" start="0.0"/>
     </ScalarVariable>
-    <!-- index 32 --><ScalarVariable name="reference.crackle[1]" valueReference="31" causality="input" variability="continuous" description="External load reference: time derivative 5 of p_d (used when reference.source = 1), inertial frame, e3 down, component 1">
+    <!-- index 32 --><ScalarVariable name="reference.crackle[1]" valueReference="31" causality="input" variability="continuous" description="External load reference: time derivative 5 of p_d (used when reference.source = inputs), inertial frame, e3 down, component 1">
       <Real unit="m/s5" start="0.0"/>
     </ScalarVariable>
-    <!-- index 33 --><ScalarVariable name="reference.crackle[2]" valueReference="32" causality="input" variability="continuous" description="External load reference: time derivative 5 of p_d (used when reference.source = 1), inertial frame, e3 down, component 2">
+    <!-- index 33 --><ScalarVariable name="reference.crackle[2]" valueReference="32" causality="input" variability="continuous" description="External load reference: time derivative 5 of p_d (used when reference.source = inputs), inertial frame, e3 down, component 2">
       <Real unit="m/s5" start="0.0"/>
     </ScalarVariable>
-    <!-- index 34 --><ScalarVariable name="reference.crackle[3]" valueReference="33" causality="input" variability="continuous" description="External load reference: time derivative 5 of p_d (used when reference.source = 1), inertial frame, e3 down, component 3">
+    <!-- index 34 --><ScalarVariable name="reference.crackle[3]" valueReference="33" causality="input" variability="continuous" description="External load reference: time derivative 5 of p_d (used when reference.source = inputs), inertial frame, e3 down, component 3">
       <Real unit="m/s5" start="0.0"/>
     </ScalarVariable>
     <!-- index 35 --><ScalarVariable name="command.thrust" valueReference="34" causality="output" variability="discrete" initial="calculated" description="Collective thrust T along -R e3, eq (6)">
@@ -191,59 +231,59 @@
     <!-- index 54 --><ScalarVariable name="diagnostics.samples" valueReference="53" causality="output" variability="discrete" initial="calculated" description="Control updates performed">
       <Integer/>
     </ScalarVariable>
-    <!-- index 55 --><ScalarVariable name="model.m_q" valueReference="54" causality="parameter" variability="fixed" initial="exact" description="Quadrotor mass the controller believes">
-      <Real unit="kg" start="0.21" min="0.0"/>
+    <!-- index 55 --><ScalarVariable name="model.m_q" valueReference="54" causality="parameter" variability="fixed" initial="exact" description="Quadrotor mass m_Q the controller believes">
+      <Real unit="kg" start="0.21" min="0.0" max="1000.0"/>
     </ScalarVariable>
-    <!-- index 56 --><ScalarVariable name="model.m_l" valueReference="55" causality="parameter" variability="fixed" initial="exact" description="Load mass the controller believes">
-      <Real unit="kg" start="0.05" min="0.0"/>
+    <!-- index 56 --><ScalarVariable name="model.m_l" valueReference="55" causality="parameter" variability="fixed" initial="exact" description="Load mass m_L the controller believes">
+      <Real unit="kg" start="0.05" min="0.0" max="1000.0"/>
     </ScalarVariable>
-    <!-- index 57 --><ScalarVariable name="model.ell" valueReference="56" causality="parameter" variability="fixed" initial="exact" description="Cable length the controller believes">
-      <Real unit="m" start="0.6" min="0.0"/>
+    <!-- index 57 --><ScalarVariable name="model.ell" valueReference="56" causality="parameter" variability="fixed" initial="exact" description="Cable length l the controller believes">
+      <Real unit="m" start="0.6" min="0.0" max="100.0"/>
     </ScalarVariable>
-    <!-- index 58 --><ScalarVariable name="model.g" valueReference="57" causality="parameter" variability="fixed" initial="exact" description="Gravitational acceleration (along +e3, down)">
-      <Real unit="m/s2" start="9.81" min="0.0"/>
+    <!-- index 58 --><ScalarVariable name="model.g" valueReference="57" causality="parameter" variability="fixed" initial="exact" description="Gravitational acceleration g (along +e3, down) the controller believes">
+      <Real unit="m/s2" start="9.81" min="0.0" max="100.0"/>
     </ScalarVariable>
     <!-- index 59 --><ScalarVariable name="gains.k_p" valueReference="58" causality="parameter" variability="tunable" initial="exact" description="Position gain k_p in e = k_p e_p + e_v">
-      <Real unit="1/s" start="1.0" min="0.0"/>
+      <Real unit="1/s" start="1.0" min="0.0" max="10000.0"/>
     </ScalarVariable>
     <!-- index 60 --><ScalarVariable name="gains.k_2" valueReference="59" causality="parameter" variability="tunable" initial="exact" description="Coupling error gain k_2, eq (13)">
-      <Real unit="1/s" start="1.0" min="0.0"/>
+      <Real unit="1/s" start="1.0" min="0.0" max="10000.0"/>
     </ScalarVariable>
     <!-- index 61 --><ScalarVariable name="gains.k_n" valueReference="60" causality="parameter" variability="tunable" initial="exact" description="Cable direction gain k_n">
-      <Real unit="1/s" start="2.0" min="0.0"/>
+      <Real unit="1/s" start="2.0" min="0.0" max="10000.0"/>
     </ScalarVariable>
     <!-- index 62 --><ScalarVariable name="gains.k_omega" valueReference="61" causality="parameter" variability="tunable" initial="exact" description="Cable rate gain k_omega">
-      <Real unit="1/s" start="2.0" min="0.0"/>
+      <Real unit="1/s" start="2.0" min="0.0" max="10000.0"/>
     </ScalarVariable>
     <!-- index 63 --><ScalarVariable name="gains.k_psi" valueReference="62" causality="parameter" variability="tunable" initial="exact" description="Yaw gain k_psi, eq (21)">
-      <Real unit="1/s" start="2.0" min="0.0"/>
+      <Real unit="1/s" start="2.0" min="0.0" max="10000.0"/>
     </ScalarVariable>
     <!-- index 64 --><ScalarVariable name="gains.k_omega_q" valueReference="63" causality="parameter" variability="tunable" initial="exact" description="Thrust direction gain k_omegaQ, eq (21)">
-      <Real unit="1/s" start="4.0" min="0.0"/>
+      <Real unit="1/s" start="4.0" min="0.0" max="10000.0"/>
     </ScalarVariable>
-    <!-- index 65 --><ScalarVariable name="gains.k_l" valueReference="64" causality="parameter" variability="tunable" initial="exact" description="Load UDE bandwidth k_L (0 turns it off)">
-      <Real unit="1/s" start="10.0" min="0.0"/>
+    <!-- index 65 --><ScalarVariable name="gains.k_l" valueReference="64" causality="parameter" variability="tunable" initial="exact" description="Load UDE bandwidth k_L, eq (14) (0 turns it off)">
+      <Real unit="1/s" start="10.0" min="0.0" max="10000.0"/>
     </ScalarVariable>
     <!-- index 66 --><ScalarVariable name="gains.k_c" valueReference="65" causality="parameter" variability="tunable" initial="exact" description="Cable UDE bandwidth k_C (0 turns it off)">
-      <Real unit="1/s" start="10.0" min="0.0"/>
+      <Real unit="1/s" start="10.0" min="0.0" max="10000.0"/>
     </ScalarVariable>
-    <!-- index 67 --><ScalarVariable name="gains.k_x" valueReference="66" causality="parameter" variability="tunable" initial="exact" description="Bandwidth k_X of the filter for the disturbance-aware model's load constant c_L (design.md 9)">
-      <Real unit="1/s" start="10.0" min="0.0"/>
+    <!-- index 67 --><ScalarVariable name="gains.k_x" valueReference="66" causality="parameter" variability="tunable" initial="exact" description="Bandwidth k_X of the filter for the disturbance-aware model's load constant c_L (docs/control-law.md)">
+      <Real unit="1/s" start="10.0" min="0.0" max="10000.0"/>
     </ScalarVariable>
-    <!-- index 68 --><ScalarVariable name="gains.k_y" valueReference="67" causality="parameter" variability="tunable" initial="exact" description="Bandwidth k_Y of the filter for the disturbance-aware model's cable constant c_C (design.md 9)">
-      <Real unit="1/s" start="10.0" min="0.0"/>
+    <!-- index 68 --><ScalarVariable name="gains.k_y" valueReference="67" causality="parameter" variability="tunable" initial="exact" description="Bandwidth k_Y of the filter for the disturbance-aware model's cable constant c_C (docs/control-law.md)">
+      <Real unit="1/s" start="10.0" min="0.0" max="10000.0"/>
     </ScalarVariable>
     <!-- index 69 --><ScalarVariable name="reference.yaw" valueReference="68" causality="parameter" variability="tunable" initial="exact" description="Desired yaw psi_d">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
     <!-- index 70 --><ScalarVariable name="control.period" valueReference="69" causality="parameter" variability="fixed" initial="exact" description="Control period: the law is sampled on the grid startTime + k*period inside each doStep">
-      <Real unit="s" start="0.001" min="0.0"/>
+      <Real unit="s" start="0.001" min="0.0" max="1000.0"/>
     </ScalarVariable>
-    <!-- index 71 --><ScalarVariable name="reference.source" valueReference="70" causality="parameter" variability="fixed" initial="exact" description="0: the built-in trajectory (trajectory.*); 1: the reference.* inputs">
-      <Integer start="0" min="0" max="1"/>
+    <!-- index 71 --><ScalarVariable name="reference.source" valueReference="70" causality="parameter" variability="fixed" initial="exact" description="Where the load reference comes from: 0 builtin, 1 inputs">
+      <Enumeration declaredType="ReferenceSource" start="0"/>
     </ScalarVariable>
-    <!-- index 72 --><ScalarVariable name="trajectory.kind" valueReference="71" causality="parameter" variability="fixed" initial="exact" description="Built-in trajectory: 0 hover at offset; 1 line offset + velocity*t; 2 spherical Lissajous (26) + offset; 3 the Sec. VII-B4 curve + offset">
-      <Integer start="2" min="0" max="3"/>
+    <!-- index 72 --><ScalarVariable name="trajectory.kind" valueReference="71" causality="parameter" variability="fixed" initial="exact" description="Built-in trajectory: 0 hover, 1 line, 2 lissajous, 3 figure-eight">
+      <Enumeration declaredType="TrajectoryKind" start="2"/>
     </ScalarVariable>
     <!-- index 73 --><ScalarVariable name="trajectory.speed" valueReference="72" causality="parameter" variability="fixed" initial="exact" description="Speed v_d along the Lissajous or Sec. VII-B4 curve">
       <Real unit="m/s" start="0.5" min="0.0"/>
@@ -266,32 +306,32 @@
     <!-- index 79 --><ScalarVariable name="trajectory.velocity[3]" valueReference="78" causality="parameter" variability="fixed" initial="exact" description="Line velocity, inertial frame, e3 down, component 3">
       <Real unit="m/s" start="0.0"/>
     </ScalarVariable>
-    <!-- index 80 --><ScalarVariable name="options.derivatives" valueReference="79" causality="parameter" variability="fixed" initial="exact" description="0: exact derivatives along the disturbance-aware closed-loop model (design.md 9, filters gains.k_x, gains.k_y); 1: the paper's nominal definition (unstable, for comparison); 2: backward differences low-passed at options.numdiff_cutoff (the ude-numdiff baseline); 3: exact derivatives along the disturbance-free closed-loop model (design.md 8)">
-      <Integer start="0" min="0" max="3"/>
+    <!-- index 80 --><ScalarVariable name="options.derivatives" valueReference="79" causality="parameter" variability="fixed" initial="exact" description="Along which model the ude law differentiates its signals: 0 disturbance-aware, 1 paper-nominal, 2 numerical, 3 disturbance-free">
+      <Enumeration declaredType="DerivativeModel" start="0"/>
     </ScalarVariable>
-    <!-- index 81 --><ScalarVariable name="options.numdiff_cutoff" valueReference="80" causality="parameter" variability="fixed" initial="exact" description="Cut-off of the first-order low-pass on each numerical derivative (options.derivatives = 2)">
-      <Real unit="Hz" start="5.0" min="0.0"/>
+    <!-- index 81 --><ScalarVariable name="options.numdiff_cutoff_hz" valueReference="80" causality="parameter" variability="fixed" initial="exact" description="Cut-off of the first-order low-pass on each numerical derivative (options.derivatives = numerical)">
+      <Real unit="Hz" start="5.0" min="0.0" max="1000000.0"/>
     </ScalarVariable>
-    <!-- index 82 --><ScalarVariable name="options.cable_feedforward" valueReference="81" causality="parameter" variability="fixed" initial="exact" description="Coefficient of n_d in W: 0: 1 as (17) implies; 1: k_n as (20) prints">
-      <Integer start="0" min="0" max="1"/>
+    <!-- index 82 --><ScalarVariable name="options.cable_feedforward" valueReference="81" causality="parameter" variability="fixed" initial="exact" description="Coefficient of n_d in W: 0 unit, 1 k-n">
+      <Enumeration declaredType="CableFeedforward" start="0"/>
     </ScalarVariable>
-    <!-- index 83 --><ScalarVariable name="controller.law" valueReference="82" causality="parameter" variability="fixed" initial="exact" description="0: the UDE law (gains.*, options.*); 1: the geometric baseline of Sreenath, Lee and Kumar, CDC 2013 (geometric.*)">
-      <Integer start="0" min="0" max="1"/>
+    <!-- index 83 --><ScalarVariable name="controller.law" valueReference="82" causality="parameter" variability="fixed" initial="exact" description="The control law: 0 ude, 1 ude-disturbance-free, 2 nominal, 3 ude-numdiff, 4 ude-paper, 5 geometric">
+      <Enumeration declaredType="LawKind" start="0"/>
     </ScalarVariable>
     <!-- index 84 --><ScalarVariable name="geometric.k_x" valueReference="83" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: load position gain k_x">
-      <Real unit="N/m" start="0.52" min="0.0"/>
+      <Real unit="N/m" start="0.52" min="0.0" max="1000000.0"/>
     </ScalarVariable>
     <!-- index 85 --><ScalarVariable name="geometric.k_v" valueReference="84" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: load velocity gain k_v">
-      <Real unit="N.s/m" start="0.52" min="0.0"/>
+      <Real unit="N.s/m" start="0.52" min="0.0" max="1000000.0"/>
     </ScalarVariable>
     <!-- index 86 --><ScalarVariable name="geometric.k_q" valueReference="85" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: cable direction gain k_q">
-      <Real unit="N" start="8.064" min="0.0"/>
+      <Real unit="N" start="8.064" min="0.0" max="1000000.0"/>
     </ScalarVariable>
     <!-- index 87 --><ScalarVariable name="geometric.k_omega" valueReference="86" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: cable rate gain k_omega">
-      <Real unit="N.s" start="2.016" min="0.0"/>
+      <Real unit="N.s" start="2.016" min="0.0" max="1000000.0"/>
     </ScalarVariable>
     <!-- index 88 --><ScalarVariable name="geometric.k_r" valueReference="87" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: attitude gain k_R of the body-rate command">
-      <Real unit="1/s" start="10.0" min="0.0"/>
+      <Real unit="1/s" start="10.0" min="0.0" max="1000000.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -1,8 +1,12 @@
 //! `qsls`: run the paper's scenarios from the command line.
 
+use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use clap::{Parser, Subcommand};
-use qsls::scenario::{self, ControllerKind, PlantKind};
-use std::path::PathBuf;
+use controller::{Choice, LawKind};
+use qsls::runner::Summary;
+use qsls::scenario::{self, Overrides, PlantKind};
+use std::io::Write;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -16,6 +20,36 @@ struct Cli {
     command: Cmd,
 }
 
+/// `--plant` and `--controller`: every choice of a [`Choice`] set, with its help line.
+fn choice_parser<T: Choice + Send + Sync>() -> impl TypedValueParser<Value = T> {
+    PossibleValuesParser::new(
+        T::ALL
+            .iter()
+            .map(|c| PossibleValue::new(c.name()).help(c.help())),
+    )
+    .map(|s| T::from_name(&s).expect("clap accepts only the possible values"))
+}
+
+/// The typed overrides every command that flies scenarios takes.
+#[derive(clap::Args, Clone, Copy)]
+struct Fly {
+    /// Which plant flies it (overrides `plant.kind`).
+    #[arg(long, value_parser = choice_parser::<PlantKind>())]
+    plant: Option<PlantKind>,
+    /// Which controller flies it (overrides `controller.kind`).
+    #[arg(long, value_parser = choice_parser::<LawKind>())]
+    controller: Option<LawKind>,
+}
+
+impl Fly {
+    fn overrides(self) -> Overrides {
+        Overrides {
+            plant: self.plant,
+            controller: self.controller,
+        }
+    }
+}
+
 #[derive(Subcommand)]
 enum Cmd {
     /// List the built-in scenarios.
@@ -26,12 +60,8 @@ enum Cmd {
     Validate {
         #[arg(long, default_value = "out/validation")]
         out: PathBuf,
-        /// Fly every scenario on this plant instead of its own.
-        #[arg(long)]
-        plant: Option<PlantKind>,
-        /// Fly every scenario with this controller instead of its own.
-        #[arg(long)]
-        controller: Option<ControllerKind>,
+        #[command(flatten)]
+        fly: Fly,
         /// Also fly every scenario with each baseline controller, and add a column for each.
         #[arg(long)]
         compare: bool,
@@ -45,10 +75,8 @@ enum Cmd {
         /// `key=lo..hi`, e.g. `plant.model.m_l=0.03..0.08` (repeatable).
         #[arg(long = "vary", value_name = "KEY=LO..HI")]
         varies: Vec<qsls::sweep::Vary>,
-        #[arg(long)]
-        controller: Option<ControllerKind>,
-        #[arg(long)]
-        plant: Option<PlantKind>,
+        #[command(flatten)]
+        fly: Fly,
         /// Fixed overrides applied to every run.
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
@@ -82,210 +110,187 @@ enum Cmd {
         /// Override a scenario field by its dotted path, e.g. `controller.gains.k_l=5`.
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
-        /// Which plant flies it (overrides `plant.kind`).
-        #[arg(long)]
-        plant: Option<PlantKind>,
-        /// Which controller flies it (overrides `controller.kind`): ude, nominal, ude-paper.
-        #[arg(long)]
-        controller: Option<ControllerKind>,
+        #[command(flatten)]
+        fly: Fly,
     },
 }
 
-/// Exit code for bad input (a bad scenario, key or value).
-const BAD_INPUT: u8 = 2;
+/// How a command failed: bad input (a bad scenario, key or value: exit 2) or anything else
+/// (exit 1).
+enum Failure {
+    BadInput(String),
+    Other(String),
+}
+
+type Outcome = Result<ExitCode, Failure>;
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    match cli.command {
-        Cmd::List => {
-            for name in scenario::builtin_names() {
-                let s = scenario::load(name, &[]).expect("built-in scenarios parse (tested)");
-                println!("{name:24} {}", s.description);
-            }
-            ExitCode::SUCCESS
-        }
-        Cmd::Validate {
-            out,
-            plant,
-            controller,
-            compare,
-        } => match qsls::validate::validate(&out, plant, controller, compare, true) {
-            Ok(report) => {
-                print!("{}", qsls::validate::table(&report));
-                println!("report: {}", out.join("report.md").display());
-                if report.all_ran() {
-                    ExitCode::SUCCESS
-                } else {
-                    ExitCode::FAILURE
-                }
-            }
-            Err(e) => {
-                eprintln!("error: {e}");
-                ExitCode::FAILURE
-            }
-        },
+    let outcome = match cli.command {
+        Cmd::List => list(),
+        Cmd::Validate { out, fly, compare } => validate(&out, fly, compare),
         Cmd::Sweep {
-            scenario: which,
+            scenario,
             runs,
             varies,
-            controller,
-            plant,
-            mut sets,
+            fly,
+            sets,
             seed,
             out,
-        } => {
-            if let Some(p) = plant {
-                sets.push(format!("plant.kind=\"{}\"", p.name()));
-            }
-            if let Some(c) = controller {
-                sets.push(format!("controller.kind=\"{}\"", c.name()));
-            }
-            match qsls::sweep::sweep(&which, runs, &varies, &sets, seed, true) {
-                Ok(s) => {
-                    let dir =
-                        out.unwrap_or_else(|| PathBuf::from("out").join(format!("sweep-{which}")));
-                    if let Err(e) = qsls::sweep::write(&dir, &s) {
-                        eprintln!("error: cannot write {}: {e}", dir.display());
-                        return ExitCode::FAILURE;
-                    }
-                    print!("{}", qsls::sweep::summary_table(&s));
-                    println!(
-                        "-> {}/sweep.json, {}/histogram.png",
-                        dir.display(),
-                        dir.display()
-                    );
-                    ExitCode::SUCCESS
-                }
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    ExitCode::from(BAD_INPUT)
-                }
-            }
-        }
-        Cmd::Plot { dir } => {
-            let summary: Option<serde_json::Value> =
-                std::fs::read_to_string(dir.join("summary.json"))
-                    .ok()
-                    .and_then(|t| serde_json::from_str(&t).ok());
-            let window = summary
-                .as_ref()
-                .and_then(|s| Some([s["window_s"][0].as_f64()?, s["window_s"][1].as_f64()?]))
-                .unwrap_or([0.0, f64::INFINITY]);
-            let title = summary
-                .as_ref()
-                .and_then(|s| s["scenario"].as_str().map(str::to_string))
-                .unwrap_or_else(|| dir.display().to_string());
-            let result = qsls::plot::Table::read_csv(&dir.join("timeseries.csv"))
-                .and_then(|t| qsls::plot::plot_run(&t, window, &title, &dir, None));
-            match result {
-                Ok(files) => {
-                    for f in files {
-                        println!("wrote {}", f.display());
-                    }
-                    ExitCode::SUCCESS
-                }
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    ExitCode::from(BAD_INPUT)
-                }
-            }
-        }
+        } => sweep(&scenario, runs, &varies, fly, &sets, seed, out),
+        Cmd::Plot { dir } => plot(&dir),
         Cmd::Mjcf {
             out,
-            scenario: which,
+            scenario,
             sets,
-        } => {
-            let s = match scenario::load(&which, &sets) {
-                Ok(s) => s,
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    return ExitCode::from(BAD_INPUT);
-                }
-            };
-            let v = s.plant.vehicle();
-            let write = || -> std::io::Result<()> {
-                std::fs::create_dir_all(&out)?;
-                std::fs::write(
-                    out.join(mujoco_plant::mjcf::MODEL_FILE),
-                    mujoco_plant::mjcf::model_xml(&v, s.plant_dt_s),
-                )?;
-                std::fs::write(out.join("scene.xml"), mujoco_plant::mjcf::scene_xml())
-            };
-            match write() {
-                Ok(()) => {
-                    println!(
-                        "wrote {0}/qsls.xml and {0}/scene.xml (view: python -m mujoco.viewer --mjcf {0}/scene.xml)",
-                        out.display()
-                    );
-                    ExitCode::SUCCESS
-                }
-                Err(e) => {
-                    eprintln!("error: cannot write to {}: {e}", out.display());
-                    ExitCode::FAILURE
-                }
-            }
-        }
+        } => mjcf(&out, &scenario, &sets),
         Cmd::Run {
-            scenario: which,
+            scenario,
             out,
-            mut sets,
-            plant,
-            controller,
-        } => {
-            if let Some(p) = plant {
-                sets.push(format!("plant.kind=\"{}\"", p.name()));
-            }
-            if let Some(c) = controller {
-                sets.push(format!("controller.kind=\"{}\"", c.name()));
-            }
-            let s = match scenario::load(&which, &sets) {
-                Ok(s) => s,
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    return ExitCode::from(BAD_INPUT);
-                }
-            };
-            let run = match s.run() {
-                Ok(run) => run,
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    return ExitCode::from(BAD_INPUT);
-                }
-            };
-            let dir = out.unwrap_or_else(|| PathBuf::from("out").join(&s.name));
-            if let Err(e) = qsls::output::write_run(&dir, &run) {
-                eprintln!("error: cannot write to {}: {e}", dir.display());
-                return ExitCode::FAILURE;
-            }
-            let m = &run.summary;
-            println!(
-                "{}: plant {} controller {}: mean load error {:.3} mm (rms {:.3}, max {:.3}), mean quad error {:.3} mm, min tension {:.3} N, max cable angle {:.1} deg, max P {:.4}, {}, {} steps in {:.2} s -> {}",
-                m.scenario,
-                m.plant,
-                m.controller,
-                m.mean_load_error_m * 1e3,
-                m.rms_load_error_m * 1e3,
-                m.max_load_error_m * 1e3,
-                m.mean_quad_error_m * 1e3,
-                m.min_tension_n,
-                m.max_cable_angle_deg,
-                m.max_feasibility_p,
-                match m.diverged_at_s {
-                    Some(t) => format!(
-                        "DIVERGED at {t:.3} s ({})",
-                        m.divergence_reason.as_deref().unwrap_or("")
-                    ),
-                    None => "no divergence".to_string(),
-                },
-                m.steps,
-                m.wall_time_s,
-                dir.display()
-            );
-            if m.diverged {
-                ExitCode::FAILURE
-            } else {
-                ExitCode::SUCCESS
-            }
+            sets,
+            fly,
+        } => run(&scenario, out, &sets, fly),
+    };
+    match outcome {
+        Ok(code) => code,
+        Err(Failure::BadInput(e)) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+        Err(Failure::Other(e)) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
         }
     }
+}
+
+/// Write `text` to stdout; a closed pipe (`qsls list | head`) ends the command quietly.
+fn say(text: &str) -> Result<(), Failure> {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => std::process::exit(0),
+        Err(e) => Err(Failure::Other(format!("cannot write to stdout: {e}"))),
+    }
+}
+
+fn list() -> Outcome {
+    for name in scenario::builtin_names() {
+        let s = scenario::load(name, &[]).map_err(Failure::Other)?;
+        say(&format!("{name:24} {}\n", s.description))?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn validate(out: &Path, fly: Fly, compare: bool) -> Outcome {
+    let report =
+        qsls::validate::validate(out, &fly.overrides(), compare, true).map_err(Failure::Other)?;
+    say(&qsls::validate::table(&report))?;
+    say(&format!("report: {}\n", out.join("report.md").display()))?;
+    Ok(if report.all_ran() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    })
+}
+
+fn sweep(
+    which: &str,
+    runs: usize,
+    varies: &[qsls::sweep::Vary],
+    fly: Fly,
+    sets: &[String],
+    seed: u64,
+    out: Option<PathBuf>,
+) -> Outcome {
+    let s = qsls::sweep::sweep(which, runs, varies, sets, &fly.overrides(), seed, true)
+        .map_err(Failure::BadInput)?;
+    let dir = out.unwrap_or_else(|| PathBuf::from("out").join(format!("sweep-{which}")));
+    qsls::sweep::write(&dir, &s)
+        .map_err(|e| Failure::Other(format!("cannot write {}: {e}", dir.display())))?;
+    say(&qsls::sweep::summary_table(&s))?;
+    say(&format!(
+        "-> {0}/sweep.json, {0}/histogram.png\n",
+        dir.display()
+    ))?;
+    Ok(ExitCode::SUCCESS)
+}
+
+fn plot(dir: &Path) -> Outcome {
+    // summary.json is optional: without it the whole run is the window
+    let summary: Option<Summary> = match std::fs::read_to_string(dir.join("summary.json")) {
+        Err(_) => None,
+        Ok(text) => Some(serde_json::from_str(&text).map_err(|e| {
+            Failure::BadInput(format!("{}: {e}", dir.join("summary.json").display()))
+        })?),
+    };
+    let window = summary
+        .as_ref()
+        .map_or([0.0, f64::INFINITY], |s| s.window_s);
+    let title = summary
+        .as_ref()
+        .map_or_else(|| dir.display().to_string(), |s| s.scenario.clone());
+    let files = qsls::plot::Table::read_csv(&dir.join("timeseries.csv"))
+        .and_then(|t| qsls::plot::plot_run(&t, window, &title, dir, None))
+        .map_err(Failure::BadInput)?;
+    for f in files {
+        say(&format!("wrote {}\n", f.display()))?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn mjcf(out: &Path, which: &str, sets: &[String]) -> Outcome {
+    let s = scenario::load(which, sets).map_err(Failure::BadInput)?;
+    let v = s.plant.vehicle();
+    let write = || -> std::io::Result<()> {
+        std::fs::create_dir_all(out)?;
+        std::fs::write(
+            out.join(mujoco_plant::mjcf::MODEL_FILE),
+            mujoco_plant::mjcf::model_xml(&v, s.plant_dt_s),
+        )?;
+        std::fs::write(out.join("scene.xml"), mujoco_plant::mjcf::scene_xml())
+    };
+    write().map_err(|e| Failure::Other(format!("cannot write to {}: {e}", out.display())))?;
+    say(&format!(
+        "wrote {0}/qsls.xml and {0}/scene.xml (view: python -m mujoco.viewer --mjcf {0}/scene.xml)\n",
+        out.display()
+    ))?;
+    Ok(ExitCode::SUCCESS)
+}
+
+fn run(which: &str, out: Option<PathBuf>, sets: &[String], fly: Fly) -> Outcome {
+    let s = scenario::load_with(which, sets, &fly.overrides()).map_err(Failure::BadInput)?;
+    let run = s.run().map_err(Failure::BadInput)?;
+    let dir = out.unwrap_or_else(|| PathBuf::from("out").join(&s.name));
+    qsls::output::write_run(&dir, &run)
+        .map_err(|e| Failure::Other(format!("cannot write to {}: {e}", dir.display())))?;
+    let m = &run.summary;
+    say(&format!(
+        "{}: plant {} controller {}: mean load error {:.3} mm (rms {:.3}, max {:.3}), mean quad error {:.3} mm, min tension {:.3} N, max cable angle {:.1} deg, max P {:.4}, {}, {} steps in {:.2} s -> {}\n",
+        m.scenario,
+        m.plant,
+        m.controller,
+        m.mean_load_error_m * 1e3,
+        m.rms_load_error_m * 1e3,
+        m.max_load_error_m * 1e3,
+        m.mean_quad_error_m * 1e3,
+        m.min_tension_n,
+        m.max_cable_angle_deg,
+        m.max_feasibility_p,
+        match m.diverged_at_s {
+            Some(t) => format!(
+                "DIVERGED at {t:.3} s ({})",
+                m.divergence_reason.as_deref().unwrap_or("")
+            ),
+            None => "no divergence".to_string(),
+        },
+        m.steps,
+        m.wall_time_s,
+        dir.display()
+    ))?;
+    Ok(if m.diverged {
+        ExitCode::FAILURE
+    } else {
+        ExitCode::SUCCESS
+    })
 }

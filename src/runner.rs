@@ -8,7 +8,7 @@ use crate::sensing::Sensor;
 use controller::trajectory::feasibility_p;
 use controller::{Command, Controller, Diagnostics, ModelParams, Trajectory};
 use nalgebra::Vector3;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
 /// Timing of a closed-loop run.
@@ -76,8 +76,8 @@ pub fn external_lumped(
     (dl, dc)
 }
 
-/// What `summary.json` holds.
-#[derive(Clone, Debug, Serialize, PartialEq)]
+/// What `summary.json` holds (written by `qsls run`, read back by `qsls plot`).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct Summary {
     pub scenario: String,
     pub plant: String,

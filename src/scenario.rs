@@ -9,11 +9,7 @@ use crate::plant::rigid::RigidPlant;
 use crate::runner::{ClosedLoop, RunConfig, RunLabels, RunOutput};
 use crate::sensing::{SensingConfig, Sensor};
 use controller::math::exp_so3;
-use controller::trajectory::{ConstantSpeed, FigureEight, Hover, Line, Viviani};
-use controller::{
-    Controller, Gains, GeometricController, GeometricGains, GeometricParams, LawOptions,
-    ModelParams, Trajectory, UdeController, UdeParams,
-};
+use controller::{Choice, LawKind, LawSpec, ModelParams, TrajectorySpec};
 use mujoco_plant::{Airframe, MujocoPlant, RateLoopParams, RigidState, VehicleParams};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -34,23 +30,27 @@ pub enum PlantKind {
     Rigid,
 }
 
-impl PlantKind {
-    pub fn name(&self) -> &'static str {
+impl Choice for PlantKind {
+    const WHAT: &'static str = "plant";
+    const ALL: &'static [Self] = &[PlantKind::Analytic, PlantKind::Mujoco, PlantKind::Rigid];
+    fn name(self) -> &'static str {
         match self {
             PlantKind::Analytic => "analytic",
             PlantKind::Mujoco => "mujoco",
             PlantKind::Rigid => "rigid",
         }
     }
-}
-
-impl std::str::FromStr for PlantKind {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        serde_json::from_value(Value::String(s.to_string()))
-            .map_err(|_| format!("unknown plant '{s}' (known: analytic, mujoco, rigid)"))
+    fn help(self) -> &'static str {
+        match self {
+            PlantKind::Analytic => "the paper's model of Sec. III (eqs 3-5)",
+            PlantKind::Mujoco => {
+                "MuJoCo 3.17: rigid quadrotor, rotors, tendon cable that can go slack, load"
+            }
+            PlantKind::Rigid => "the same physics as mujoco, written independently in Rust",
+        }
     }
 }
+controller::choice_conversions!(PlantKind);
 
 /// The plant and its **true** parameters.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
@@ -70,101 +70,6 @@ impl PlantConfig {
         VehicleParams {
             model: self.model,
             airframe: self.airframe,
-        }
-    }
-}
-
-/// Which controller flies the scenario.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum ControllerKind {
-    /// The UDE-based law of Sec. IV (design.md §8), derivatives along the model that
-    /// `controller.options.derivatives` names (default the disturbance-aware one, design.md §9).
-    #[default]
-    Ude,
-    /// The UDE law with derivatives along the disturbance-free model (design.md §8).
-    UdeDisturbanceFree,
-    /// The same backstepping law without any UDE (`k_L = k_C = k_X = k_Y = 0`).
-    Nominal,
-    /// The UDE law with the paper's printed derivative definition (design.md §8: unstable).
-    UdePaper,
-    /// The UDE law with `Ḟ_xd`, `ω̇_d`, `ṙ_d` numerically differentiated, as [29] does
-    /// (backward differences low-passed at `controller.options.numdiff_cutoff_hz`).
-    UdeNumdiff,
-    /// The geometric controller of Sreenath, Lee and Kumar (CDC 2013), gains in
-    /// `controller.geometric`.
-    Geometric,
-}
-
-impl ControllerKind {
-    pub fn name(&self) -> &'static str {
-        match self {
-            ControllerKind::Ude => "ude",
-            ControllerKind::UdeDisturbanceFree => "ude-disturbance-free",
-            ControllerKind::Nominal => "nominal",
-            ControllerKind::UdePaper => "ude-paper",
-            ControllerKind::UdeNumdiff => "ude-numdiff",
-            ControllerKind::Geometric => "geometric",
-        }
-    }
-}
-
-impl std::str::FromStr for ControllerKind {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        serde_json::from_value(Value::String(s.to_string())).map_err(|_| {
-            format!(
-                "unknown controller '{s}' (known: ude, ude-disturbance-free, nominal, ude-paper, ude-numdiff, geometric)"
-            )
-        })
-    }
-}
-
-/// The controller and what it believes.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
-#[serde(deny_unknown_fields, default)]
-pub struct ControllerConfig {
-    pub kind: ControllerKind,
-    /// Masses, cable length and `g` the controller is told (may differ from the plant's).
-    pub model: ModelParams,
-    pub gains: Gains,
-    pub options: LawOptions,
-    /// Gains of the `geometric` baseline (the UDE law's `gains` do not apply to it).
-    pub geometric: GeometricGains,
-    /// `ψ_d` [rad].
-    pub yaw_d: f64,
-}
-
-/// The load reference.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
-pub enum TrajectoryConfig {
-    /// Hold `position` [m].
-    Hover { position: [f64; 3] },
-    /// `start + velocity t` [m].
-    Line { start: [f64; 3], velocity: [f64; 3] },
-    /// The spherical Lissajous (26) at speed `v_d` [m/s], shifted by `offset` [m].
-    Lissajous { v_d: f64, offset: [f64; 3] },
-    /// The curve of Sec. VII-B4 at speed `v_d` [m/s], shifted by `offset` [m].
-    FigureEight { v_d: f64, offset: [f64; 3] },
-}
-
-impl TrajectoryConfig {
-    pub fn build(&self) -> Box<dyn Trajectory> {
-        match *self {
-            TrajectoryConfig::Hover { position } => Box::new(Hover {
-                position: position.into(),
-            }),
-            TrajectoryConfig::Line { start, velocity } => Box::new(Line {
-                start: start.into(),
-                velocity: velocity.into(),
-            }),
-            TrajectoryConfig::Lissajous { v_d, offset } => {
-                Box::new(ConstantSpeed::new(Viviani, v_d, offset.into()))
-            }
-            TrajectoryConfig::FigureEight { v_d, offset } => {
-                Box::new(ConstantSpeed::new(FigureEight, v_d, offset.into()))
-            }
         }
     }
 }
@@ -239,8 +144,8 @@ pub struct Scenario {
     #[serde(default)]
     pub plant: PlantConfig,
     #[serde(default)]
-    pub controller: ControllerConfig,
-    pub trajectory: TrajectoryConfig,
+    pub controller: LawSpec,
+    pub trajectory: TrajectorySpec,
     #[serde(default)]
     pub initial: InitialConfig,
     #[serde(default)]
@@ -251,6 +156,85 @@ pub struct Scenario {
     /// What the paper reports for this scenario, for the validation report.
     #[serde(default)]
     pub paper: Option<PaperResult>,
+    /// The scenario's own pass criteria for `qsls validate` (strikes, wind, estimates).
+    #[serde(default)]
+    pub criteria: Criteria,
+}
+
+/// The criteria `qsls validate` holds a scenario to besides the paper's figure.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Criteria {
+    /// After a strike, the cable angle must be back under `strike_angle_deg` within this [s].
+    /// Default 3 (Sec. VII-B1: "within 3 s").
+    pub strike_settle_s: f64,
+    /// [deg]. Default 2.
+    pub strike_angle_deg: f64,
+    /// After a wind change, the load error must be under `wind_error_m` after this [s]. Default 5.
+    pub wind_settle_s: f64,
+    /// [m]. Default 0.02.
+    pub wind_error_m: f64,
+    /// The estimates are averaged over the last this-many seconds of a phase [s]. Default 10.
+    pub estimate_window_s: f64,
+    /// Largest relative error of the mean `Δ̂_L` against the external-force part. Default 0.1.
+    pub estimate_tolerance: f64,
+    /// The calm before a phase that the estimate is taken relative to [s]. Default 5.
+    pub calm_s: f64,
+}
+
+impl Default for Criteria {
+    fn default() -> Self {
+        Criteria {
+            strike_settle_s: 3.0,
+            strike_angle_deg: 2.0,
+            wind_settle_s: 5.0,
+            wind_error_m: 0.02,
+            estimate_window_s: 10.0,
+            estimate_tolerance: 0.10,
+            calm_s: 5.0,
+        }
+    }
+}
+
+impl Criteria {
+    pub fn validate(&self) -> Result<(), String> {
+        let c = self;
+        for (name, v) in [
+            ("strike_settle_s", c.strike_settle_s),
+            ("strike_angle_deg", c.strike_angle_deg),
+            ("wind_settle_s", c.wind_settle_s),
+            ("wind_error_m", c.wind_error_m),
+            ("estimate_window_s", c.estimate_window_s),
+            ("estimate_tolerance", c.estimate_tolerance),
+            ("calm_s", c.calm_s),
+        ] {
+            controller::fields::Bound::positive(f64::INFINITY).check(
+                &format!("criteria.{name}"),
+                "",
+                v,
+            )?;
+        }
+        Ok(())
+    }
+}
+
+/// Typed overrides from the command line (`--plant`, `--controller`), applied after the file
+/// and its `--set`s.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Overrides {
+    pub plant: Option<PlantKind>,
+    pub controller: Option<LawKind>,
+}
+
+impl Overrides {
+    pub fn apply(&self, s: &mut Scenario) {
+        if let Some(p) = self.plant {
+            s.plant.kind = p;
+        }
+        if let Some(c) = self.controller {
+            s.controller.kind = c;
+        }
+    }
 }
 
 /// A number the paper reports, and which summary metric it compares with.
@@ -287,6 +271,17 @@ pub fn load(name_or_path: &str, sets: &[String]) -> Result<Scenario, String> {
         ));
     };
     parse(&text, sets).map_err(|e| format!("{origin}: {e}"))
+}
+
+/// [`load`], then the typed `overrides`.
+pub fn load_with(
+    name_or_path: &str,
+    sets: &[String],
+    overrides: &Overrides,
+) -> Result<Scenario, String> {
+    let mut s = load(name_or_path, sets)?;
+    overrides.apply(&mut s);
+    Ok(s)
 }
 
 /// Parse scenario JSON and apply overrides.
@@ -383,30 +378,13 @@ impl Scenario {
             .validate()
             .map_err(|e| format!("plant.model: {e}"))?;
         self.controller
-            .model
             .validate()
-            .map_err(|e| format!("controller.model: {e}"))?;
-        self.controller
-            .gains
-            .validate()
-            .map_err(|e| format!("controller.gains: {e}"))?;
-        self.geometric_params()
-            .validate()
-            .map_err(|e| format!("controller.geometric: {e}"))?;
+            .map_err(|e| format!("controller.{e}"))?;
         self.disturbance.validate()?;
         self.sensing.validate()?;
+        self.trajectory.validate()?;
+        self.criteria.validate()?;
         let finite3 = |v: &[f64; 3]| v.iter().all(|x| x.is_finite());
-        let traj_ok = match &self.trajectory {
-            TrajectoryConfig::Hover { position } => finite3(position),
-            TrajectoryConfig::Line { start, velocity } => finite3(start) && finite3(velocity),
-            TrajectoryConfig::Lissajous { v_d, offset }
-            | TrajectoryConfig::FigureEight { v_d, offset } => {
-                v_d.is_finite() && *v_d >= 0.0 && finite3(offset)
-            }
-        };
-        if !traj_ok {
-            return Err("trajectory: values must be finite (and v_d non-negative)".into());
-        }
         let i = &self.initial;
         if !(finite3(&i.load_position)
             && finite3(&i.load_velocity)
@@ -423,45 +401,6 @@ impl Scenario {
             ));
         }
         Ok(())
-    }
-
-    /// The UDE law's parameters, with what the controller kind changes applied.
-    pub fn ude_params(&self) -> UdeParams {
-        let c = &self.controller;
-        let mut p = UdeParams {
-            model: c.model,
-            gains: c.gains,
-            options: c.options,
-            yaw_d: c.yaw_d,
-        };
-        match c.kind {
-            ControllerKind::Ude => {}
-            ControllerKind::UdeDisturbanceFree => {
-                p.options.derivatives = controller::DerivativeModel::DisturbanceFree
-            }
-            ControllerKind::Nominal => {
-                let g = &mut p.gains;
-                (g.k_l, g.k_c, g.k_x, g.k_y) = (0.0, 0.0, 0.0, 0.0)
-            }
-            ControllerKind::UdePaper => {
-                p.options.derivatives = controller::DerivativeModel::PaperNominal
-            }
-            ControllerKind::UdeNumdiff => {
-                p.options.derivatives = controller::DerivativeModel::Numerical
-            }
-            ControllerKind::Geometric => {}
-        }
-        p
-    }
-
-    /// The geometric baseline's parameters.
-    pub fn geometric_params(&self) -> GeometricParams {
-        let c = &self.controller;
-        GeometricParams {
-            model: c.model,
-            gains: c.geometric,
-            yaw_d: c.yaw_d,
-        }
     }
 
     pub fn run_config(&self) -> RunConfig {
@@ -510,20 +449,10 @@ impl Scenario {
         })
     }
 
-    pub fn build_controller(&self) -> Box<dyn Controller> {
-        match self.controller.kind {
-            ControllerKind::Geometric => {
-                Box::new(GeometricController::new(self.geometric_params()))
-            }
-            // every other kind is the UDE law with parameters changed (see `ude_params`)
-            _ => Box::new(UdeController::new(self.ude_params())),
-        }
-    }
-
     /// Run the scenario in memory (an error if the plant cannot be built).
     pub fn run(&self) -> Result<RunOutput, String> {
         let mut plant = self.build_plant()?;
-        let mut controller = self.build_controller();
+        let mut controller = self.controller.build();
         let trajectory = self.trajectory.build();
         let mut disturbances = Disturbances::new(&self.disturbance);
         let mut sensor = Sensor::new(&self.sensing);

@@ -1,7 +1,8 @@
 //! `qsls sweep`: one scenario, many runs with random disturbance seeds and parameters drawn
 //! uniformly in given ranges, in parallel; statistics, failures with their seeds, a histogram.
 
-use crate::scenario;
+use crate::scenario::{self, Overrides};
+use controller::Choice;
 use indicatif::{ProgressBar, ProgressStyle};
 use plotters::prelude::*;
 use rand::{RngExt, SeedableRng};
@@ -97,10 +98,11 @@ pub fn sweep(
     runs: usize,
     varies: &[Vary],
     sets: &[String],
+    overrides: &Overrides,
     base_seed: u64,
     progress: bool,
 ) -> Result<Sweep, String> {
-    let base = scenario::load(name, sets)?;
+    let base = scenario::load_with(name, sets, overrides)?;
     let start = std::time::Instant::now();
     let bar = if progress {
         ProgressBar::new(runs as u64)
@@ -126,7 +128,7 @@ pub fn sweep(
             for (v, x) in varies.iter().zip(&values) {
                 run_sets.push(format!("{}={x}", v.key));
             }
-            let s = scenario::load(name, &run_sets)?;
+            let s = scenario::load_with(name, &run_sets, overrides)?;
             let out = s.run()?;
             bar.inc(1);
             let m = &out.summary;

@@ -5,16 +5,33 @@
 use crate::output::write_run;
 use crate::plot::{Table, plot_run};
 use crate::runner::{RunOutput, Summary};
-use crate::scenario::{self, ControllerKind, PlantKind, Scenario};
+use crate::scenario::{self, Criteria, Overrides, PlantKind, Scenario};
+use controller::{Choice, LawKind};
 use indicatif::{ProgressBar, ProgressStyle};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 use std::fmt::Write;
 use std::path::Path;
 
+/// What a [`Check`] checks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CheckKind {
+    /// The scenario's metric at or under the paper's figure.
+    Paper,
+    /// A strike on the load damped ([`Criteria::strike_settle_s`], `strike_angle_deg`).
+    StrikeDamped,
+    /// `Δ̂_L` settles with the wind's sign.
+    WindSign,
+    /// The mean `Δ̂_L` is within [`Criteria::estimate_tolerance`] of the external-force part.
+    Estimate,
+    /// The load error back under [`Criteria::wind_error_m`] after a wind change.
+    WindSettles,
+}
+
 /// One criterion and how the run did.
 #[derive(Clone, Debug)]
 pub struct Check {
+    pub kind: CheckKind,
     pub name: String,
     pub passed: bool,
     pub detail: String,
@@ -29,24 +46,15 @@ pub struct Row {
     /// The same scenario on the rigid plant (for MuJoCo runs).
     pub cross: Option<Summary>,
     /// The same scenario with each baseline controller (`--compare`).
-    pub compare: Vec<(ControllerKind, Summary)>,
+    pub compare: Vec<(LawKind, Summary)>,
 }
-
-/// Baselines `--compare` flies.
-pub const BASELINES: [ControllerKind; 5] = [
-    ControllerKind::UdeDisturbanceFree,
-    ControllerKind::Nominal,
-    ControllerKind::UdeNumdiff,
-    ControllerKind::UdePaper,
-    ControllerKind::Geometric,
-];
 
 /// Why a run is in the batch.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Role {
     Main,
     Cross,
-    Compare(ControllerKind),
+    Compare(LawKind),
 }
 
 /// The whole validation.
@@ -71,9 +79,11 @@ fn metric(s: &Summary, name: &str) -> Option<f64> {
 /// Scenario-specific criteria (issue 5): strikes damped, wind estimated with its sign.
 fn checks(s: &Scenario, out: &RunOutput) -> Vec<Check> {
     let mut c = Vec::new();
+    let k = &s.criteria;
     if let Some(p) = &s.paper {
         let ours = metric(&out.summary, &p.metric).unwrap_or(f64::NAN);
         c.push(Check {
+            kind: CheckKind::Paper,
             name: format!("{} at or under the paper's", p.metric),
             passed: ours <= p.value,
             detail: format!("{ours:.4} vs {:.4}", p.value),
@@ -85,21 +95,24 @@ fn checks(s: &Scenario, out: &RunOutput) -> Vec<Check> {
         let end = impulses.get(i + 1).map_or(s.duration_s, |n| n.t_s);
         let after: Vec<_> = samples
             .iter()
-            .filter(|x| x.t >= imp.t_s + 3.0 && x.t < end)
+            .filter(|x| x.t >= imp.t_s + k.strike_settle_s && x.t < end)
             .collect();
         let worst = after.iter().map(|x| x.cable_angle_deg).fold(0.0, f64::max);
         let peak = samples
             .iter()
-            .filter(|x| x.t >= imp.t_s && x.t < imp.t_s + 3.0)
+            .filter(|x| x.t >= imp.t_s && x.t < imp.t_s + k.strike_settle_s)
             .map(|x| x.cable_rate_deg_s)
             .fold(0.0, f64::max);
         c.push(Check {
+            kind: CheckKind::StrikeDamped,
             name: format!(
-                "strike {} at {} s damped: angle < 2 deg after 3 s",
+                "strike {} at {} s damped: angle < {} deg after {} s",
                 i + 1,
-                imp.t_s
+                imp.t_s,
+                k.strike_angle_deg,
+                k.strike_settle_s
             ),
-            passed: !after.is_empty() && worst < 2.0,
+            passed: !after.is_empty() && worst < k.strike_angle_deg,
             detail: format!("peak cable rate {peak:.0} deg/s, then angle <= {worst:.2} deg"),
         });
     }
@@ -110,7 +123,7 @@ fn checks(s: &Scenario, out: &RunOutput) -> Vec<Check> {
         let dir = nalgebra::Vector3::from(w.velocity_m_s).normalize();
         let late: Vec<_> = samples
             .iter()
-            .filter(|x| x.t >= w.to_s - 10.0 && x.t < w.to_s)
+            .filter(|x| x.t >= w.to_s - k.estimate_window_s && x.t < w.to_s)
             .collect();
         let along = late
             .iter()
@@ -118,12 +131,16 @@ fn checks(s: &Scenario, out: &RunOutput) -> Vec<Check> {
             .sum::<f64>()
             / late.len().max(1) as f64;
         c.push(Check {
+            kind: CheckKind::WindSign,
             name: format!(
                 "wind {:?} m/s from {} s: Delta_L-hat settles with its sign",
                 w.velocity_m_s, w.from_s
             ),
             passed: along > 0.0,
-            detail: format!("mean Delta_L-hat along the wind over the last 10 s: {along:+.3} m/s2"),
+            detail: format!(
+                "mean Delta_L-hat along the wind over the last {} s: {along:+.3} m/s2",
+                k.estimate_window_s
+            ),
         });
     }
     c.extend(estimate_checks(s, out));
@@ -131,23 +148,26 @@ fn checks(s: &Scenario, out: &RunOutput) -> Vec<Check> {
         let end = changes.get(i + 1).copied().unwrap_or(s.duration_s);
         let worst = samples
             .iter()
-            .filter(|x| x.t >= t0 + 5.0 && x.t < end)
+            .filter(|x| x.t >= t0 + k.wind_settle_s && x.t < end)
             .map(|x| x.load_error)
             .fold(0.0, f64::max);
         c.push(Check {
-            name: format!("wind change at {t0} s: load error < 2 cm after 5 s"),
-            passed: worst < 0.02,
+            kind: CheckKind::WindSettles,
+            name: format!(
+                "wind change at {t0} s: load error < {} cm after {} s",
+                k.wind_error_m * 100.0,
+                k.wind_settle_s
+            ),
+            passed: worst < k.wind_error_m,
             detail: format!("max {:.2} cm", worst * 100.0),
         });
     }
     c
 }
 
-/// How far the mean `Δ̂_L` may be from the mean external-force part of `Δ_L` in a phase.
-pub const ESTIMATE_TOLERANCE: f64 = 0.10;
-
-/// The estimates are truthful: over the last 10 s of each phase of a steady external force (a
-/// wind phase, or the whole run under a constant force), the mean `Δ̂_L` is within 10 % of the
+/// The estimates are truthful: over the last [`Criteria::estimate_window_s`] (10 s) of each phase
+/// of a steady external force (a wind phase, or the whole run under a constant force), the mean
+/// `Δ̂_L` is within [`Criteria::estimate_tolerance`] (10 %) of the
 /// mean external-force part of the lumped `Δ_L` (the formulas below (8), `Sample::delta_l_external`).
 ///
 /// `Δ_L` also holds what the plant does that the controller's model does not (on MuJoCo: rotor
@@ -156,6 +176,12 @@ pub const ESTIMATE_TOLERANCE: f64 = 0.10;
 /// what the force adds is compared with what the force makes.
 fn estimate_checks(s: &Scenario, out: &RunOutput) -> Vec<Check> {
     let d = &s.disturbance;
+    let Criteria {
+        estimate_window_s: window,
+        estimate_tolerance: tolerance,
+        calm_s: calm_for,
+        ..
+    } = s.criteria;
     // (what, start, end) of each phase
     let mut phases: Vec<(String, f64, f64)> = d
         .wind
@@ -186,21 +212,23 @@ fn estimate_checks(s: &Scenario, out: &RunOutput) -> Vec<Check> {
     phases
         .into_iter()
         .map(|(what, start, end)| {
-            let estimate = mean(end - 10.0, end, &|x| x.diagnostics.delta_l_hat);
-            let truth = mean(end - 10.0, end, &|x| x.delta_l_external);
-            let (baseline, relative_to) = if calm(start - 5.0, start) {
-                let b = mean(start - 5.0, start, &|x| x.diagnostics.delta_l_hat);
+            let estimate = mean(end - window, end, &|x| x.diagnostics.delta_l_hat);
+            let truth = mean(end - window, end, &|x| x.delta_l_external);
+            let (baseline, relative_to) = if calm(start - calm_for, start) {
+                let b = mean(start - calm_for, start, &|x| x.diagnostics.delta_l_hat);
                 (
                     b,
-                    format!(", relative to the calm {}-{start} s", start - 5.0),
+                    format!(", relative to the calm {}-{start} s", start - calm_for),
                 )
             } else {
                 (Some(Vector3::zeros()), String::new())
             };
             let (Some(estimate), Some(truth), Some(baseline)) = (estimate, truth, baseline) else {
                 return Check {
+                    kind: CheckKind::Estimate,
                     name: format!(
-                        "{what}: mean Delta_L-hat within 10 % of the external-force part"
+                        "{what}: mean Delta_L-hat within {} % of the external-force part",
+                        tolerance * 100.0
                     ),
                     passed: false,
                     detail: "the run ended before the phase".into(),
@@ -210,10 +238,14 @@ fn estimate_checks(s: &Scenario, out: &RunOutput) -> Vec<Check> {
             let rel = (added - truth).norm() / truth.norm();
             let v = |x: &Vector3<f64>| format!("[{:.4}, {:.4}, {:.4}]", x.x, x.y, x.z);
             Check {
-                name: format!("{what}: mean Delta_L-hat within 10 % of the external-force part"),
-                passed: rel <= ESTIMATE_TOLERANCE,
+                kind: CheckKind::Estimate,
+                name: format!(
+                    "{what}: mean Delta_L-hat within {} % of the external-force part",
+                    tolerance * 100.0
+                ),
+                passed: rel <= tolerance,
                 detail: format!(
-                    "last 10 s before {end} s{relative_to}: Delta_L-hat {} vs {} m/s2 ({:.1} %)",
+                    "last {window} s before {end} s{relative_to}: Delta_L-hat {} vs {} m/s2 ({:.1} %)",
                     v(&added),
                     v(&truth),
                     rel * 100.0
@@ -232,25 +264,18 @@ fn names() -> Vec<&'static str> {
         .collect()
 }
 
-/// Run everything, write `out/<scenario>/…` and `out/report.md`. `plant` and `controller`
-/// override every scenario's own; `compare` adds a run per baseline.
+/// Run everything, write `out/<scenario>/…` and `out/report.md`. `overrides` (`--plant`,
+/// `--controller`) apply to every scenario; `compare` adds a run per baseline
+/// ([`LawKind::baselines`]).
 pub fn validate(
     out: &Path,
-    plant: Option<PlantKind>,
-    controller: Option<ControllerKind>,
+    overrides: &Overrides,
     compare: bool,
     progress: bool,
 ) -> Result<Report, String> {
     let mut jobs: Vec<(Scenario, Role)> = Vec::new();
     for name in names() {
-        let mut sets = Vec::new();
-        if let Some(p) = plant {
-            sets.push(format!("plant.kind=\"{}\"", p.name()));
-        }
-        if let Some(c) = controller {
-            sets.push(format!("controller.kind=\"{}\"", c.name()));
-        }
-        let s = scenario::load(name, &sets)?;
+        let s = scenario::load_with(name, &[], overrides)?;
         jobs.push((s.clone(), Role::Main));
         if s.plant.kind == PlantKind::Mujoco {
             let mut r = s.clone();
@@ -258,7 +283,7 @@ pub fn validate(
             jobs.push((r, Role::Cross));
         }
         if compare {
-            for kind in BASELINES {
+            for kind in LawKind::baselines() {
                 let mut r = s.clone();
                 r.controller.kind = kind;
                 jobs.push((r, Role::Compare(kind)));
@@ -289,7 +314,7 @@ pub fn validate(
     // the disturbance-free runs' estimates go into the main runs' estimates plots
     let free_runs: std::collections::HashMap<String, Table> = results
         .iter()
-        .filter(|(_, role, _)| *role == Role::Compare(ControllerKind::UdeDisturbanceFree))
+        .filter(|(_, role, _)| *role == Role::Compare(LawKind::UdeDisturbanceFree))
         .map(|(s, _, run)| (s.name.clone(), Table::from_samples(&run.samples)))
         .collect();
     let mut rows: Vec<Row> = Vec::new();
@@ -301,7 +326,7 @@ pub fn validate(
         }
         let dir = out.join(&s.name);
         write_run(&dir, &run).map_err(|e| format!("cannot write {}: {e}", dir.display()))?;
-        let free = (run.summary.controller == ControllerKind::Ude.name())
+        let free = (run.summary.controller == LawKind::Ude.name())
             .then(|| free_runs.get(&s.name))
             .flatten();
         plot_run(
@@ -338,7 +363,7 @@ pub fn validate(
 /// The summary table printed by `qsls validate` and at the top of `report.md`: one row per
 /// scenario, a column per baseline with `--compare`.
 pub fn table(r: &Report) -> String {
-    let kinds: Vec<ControllerKind> = r
+    let kinds: Vec<LawKind> = r
         .rows
         .first()
         .map(|row| row.compare.iter().map(|c| c.0).collect())
@@ -372,7 +397,7 @@ pub fn table(r: &Report) -> String {
         let others: Vec<&Check> = row
             .checks
             .iter()
-            .filter(|c| !c.name.contains("paper"))
+            .filter(|c| c.kind != CheckKind::Paper)
             .collect();
         let other = if others.is_empty() {
             "–".to_string()

@@ -1,12 +1,12 @@
 //! The paper-fidelity plant against conservation laws and small-oscillation theory.
 
+use controller::TrajectorySpec;
 use controller::math::e3;
 use controller::{Command, Controller, Measurement, ModelParams, UdeController, UdeParams};
 use nalgebra::{Matrix3, Vector3};
 use qsls::disturbance::{DisturbanceConfig, Disturbances};
 use qsls::plant::analytic::{InitialState, PaperPlant};
 use qsls::plant::{ExternalForces, Plant};
-use qsls::scenario::TrajectoryConfig;
 
 /// Hover thrust for the whole system, body rates zero.
 fn hover_command(p: &ModelParams) -> Command {
@@ -29,7 +29,7 @@ fn cable_length_and_attitude_do_not_drift_over_60_s_of_closed_loop_flight() {
     let params = ModelParams::default();
     let mut plant = PaperPlant::new(params, &InitialState::default());
     let mut ctl = UdeController::new(UdeParams::default());
-    let traj = TrajectoryConfig::Lissajous {
+    let traj = TrajectorySpec::Lissajous {
         v_d: 1.0,
         offset: [0.0; 3],
     }

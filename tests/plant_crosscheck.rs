@@ -1,6 +1,7 @@
 //! The MuJoCo plant against the rigid analytic plant (the same physics written independently)
 //! and against theory. Each test prints its agreement figures (`cargo test -- --nocapture`).
 
+use controller::TrajectorySpec;
 use controller::math::e3;
 use controller::{Command, Controller, UdeController, UdeParams};
 use mujoco_plant::{MujocoPlant, RateLoopParams, RigidState, VehicleParams};
@@ -8,7 +9,7 @@ use nalgebra::{Matrix3, Vector3};
 use qsls::disturbance::{DisturbanceConfig, Disturbances};
 use qsls::plant::rigid::{Cable, RigidPlant};
 use qsls::plant::{ExternalForces, Plant};
-use qsls::scenario::{self, TrajectoryConfig};
+use qsls::scenario;
 
 const DT: f64 = 1e-3;
 
@@ -145,7 +146,7 @@ fn closed_loop_with_an_offset_tether_agrees_between_mujoco_and_rigid() {
 }
 
 fn replay(v: VehicleParams, label: &str) {
-    let traj = TrajectoryConfig::Lissajous {
+    let traj = TrajectorySpec::Lissajous {
         v_d: 1.0,
         offset: [0.0; 3],
     }

@@ -1,6 +1,7 @@
 //! Scenarios as data: every built-in parses, overrides work, and bad input is a clear error.
 
-use qsls::scenario::{self, TrajectoryConfig};
+use controller::TrajectorySpec;
+use qsls::scenario;
 
 fn sets(v: &[&str]) -> Vec<String> {
     v.iter().map(|s| s.to_string()).collect()
@@ -43,7 +44,7 @@ fn dotted_overrides_reach_nested_fields() {
         s.controller.model.m_l, 0.05,
         "the controller's belief is separate from the plant's truth"
     );
-    assert!(matches!(s.trajectory, TrajectoryConfig::Lissajous { v_d, .. } if v_d == 0.75));
+    assert!(matches!(s.trajectory, TrajectorySpec::Lissajous { v_d, .. } if v_d == 0.75));
 }
 
 #[test]

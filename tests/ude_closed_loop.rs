@@ -1,12 +1,12 @@
 //! The UDEs in closed loop against the lumped disturbance computed from the plant's own
 //! equations: `Δ̂_L = G_L * Δ_L` with `Δ_L = v̇_L - F_xd/m_L - g e3` (16).
 
+use controller::TrajectorySpec;
 use controller::math::e3;
 use controller::{Controller, ModelParams, UdeController, UdeParams};
 use nalgebra::Vector3;
 use qsls::plant::analytic::{InitialState, PaperPlant};
 use qsls::plant::{ExternalForces, Plant};
-use qsls::scenario::TrajectoryConfig;
 
 /// The plant's true load acceleration, eq (4) with the tension of Sec. III.
 fn load_acceleration(plant: &PaperPlant, thrust: f64, f: &ExternalForces) -> Vector3<f64> {
@@ -23,7 +23,7 @@ fn load_ude_tracks_the_filtered_lumped_disturbance_of_constant_forces() {
     let mut plant = PaperPlant::new(params, &InitialState::default());
     let mut ctl = UdeController::new(UdeParams::default());
     let k_l = ctl.params.gains.k_l;
-    let traj = TrajectoryConfig::Hover {
+    let traj = TrajectorySpec::Hover {
         position: [0.0, 0.0, -1.0],
     }
     .build();

@@ -1,12 +1,13 @@
 //! `qsls validate`: the paper's experiments as scenarios, held to the paper's numbers (issue 5).
 
-use qsls::scenario::ControllerKind;
+use controller::{Choice, LawKind};
+use qsls::scenario::Overrides;
 use qsls::validate::validate;
 
 #[test]
 fn validation_holds_the_papers_experimental_results_and_comparison_and_writes_the_report() {
     let dir = std::env::temp_dir().join(format!("qsls-validate-{}", std::process::id()));
-    let report = validate(&dir, None, None, true, false).expect("validation runs");
+    let report = validate(&dir, &Overrides::default(), true, false).expect("validation runs");
     assert!(report.all_ran(), "a scenario diverged");
     let row = |name: &str| {
         report
@@ -69,7 +70,7 @@ fn validation_holds_the_papers_experimental_results_and_comparison_and_writes_th
         let baselines = r
             .compare
             .iter()
-            .filter(|(k, _)| *k != ControllerKind::UdeDisturbanceFree);
+            .filter(|(k, _)| *k != LawKind::UdeDisturbanceFree);
         for (k, s) in baselines {
             assert!(
                 s.diverged || s.mean_load_error_m > 3.0 * r.summary.mean_load_error_m,

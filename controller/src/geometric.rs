@@ -26,9 +26,12 @@
 //!   `F_d = (m_Q + m_L)(a_d - g e3) - m_Q ℓ q̈_d`. `q_d = q_c` when the tracking errors are zero,
 //!   and they use `p_d` up to its 5th derivative, which every reference here provides.
 
+use crate::field;
+use crate::fields::{Bound, Field, check_fields};
 use crate::jet::VJet;
 use crate::math::e3;
 use crate::params::ModelParams;
+use crate::state::{StateReader, StateWriter};
 use crate::trajectory::TrajectoryPoint;
 use crate::types::{
     Command, ControlError, ControlOutput, Controller, Diagnostics, Measurement, check_inputs,
@@ -90,28 +93,52 @@ pub struct GeometricParams {
     pub yaw_d: f64,
 }
 
+impl GeometricGains {
+    pub const FIELDS: [Field<GeometricGains>; 5] = [
+        field!(
+            GeometricGains,
+            k_x,
+            "N/m",
+            Bound::non_negative(1e6),
+            "Geometric baseline: load position gain k_x"
+        ),
+        field!(
+            GeometricGains,
+            k_v,
+            "N.s/m",
+            Bound::non_negative(1e6),
+            "Geometric baseline: load velocity gain k_v"
+        ),
+        field!(
+            GeometricGains,
+            k_q,
+            "N",
+            Bound::non_negative(1e6),
+            "Geometric baseline: cable direction gain k_q"
+        ),
+        field!(
+            GeometricGains,
+            k_omega,
+            "N.s",
+            Bound::non_negative(1e6),
+            "Geometric baseline: cable rate gain k_omega"
+        ),
+        field!(
+            GeometricGains,
+            k_r,
+            "1/s",
+            Bound::non_negative(1e6),
+            "Geometric baseline: attitude gain k_R of the body-rate command"
+        ),
+    ];
+}
+
 impl GeometricParams {
     /// An error naming the first parameter that is out of range.
     pub fn validate(&self) -> Result<(), String> {
         self.model.validate()?;
-        let g = &self.gains;
-        for (name, v) in [
-            ("k_x", g.k_x),
-            ("k_v", g.k_v),
-            ("k_q", g.k_q),
-            ("k_omega", g.k_omega),
-            ("k_r", g.k_r),
-        ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(format!(
-                    "geometric gain {name} must be finite and non-negative, got {v}"
-                ));
-            }
-        }
-        if !self.yaw_d.is_finite() {
-            return Err(format!("yaw_d must be finite, got {}", self.yaw_d));
-        }
-        Ok(())
+        check_fields("geometric gain ", &GeometricGains::FIELDS, &self.gains)?;
+        Bound::FINITE.check("yaw_d", "rad", self.yaw_d)
     }
 }
 
@@ -281,5 +308,34 @@ impl Controller for GeometricController {
 
     fn name(&self) -> &'static str {
         "geometric"
+    }
+
+    /// Format 1: the time of the last update, if any.
+    fn save_state(&self) -> Vec<u8> {
+        let mut w = StateWriter::new(self.name(), 1);
+        match self.last_t {
+            None => w.u8(0),
+            Some(t) => {
+                w.u8(1);
+                w.f64(t)
+            }
+        }
+        w.finish()
+    }
+
+    fn restore_state(&mut self, bytes: &[u8]) -> Result<(), String> {
+        let mut r = StateReader::new(bytes, self.name(), 1)?;
+        let last_t = if r.flag("last update")? {
+            Some(r.f64()?)
+        } else {
+            None
+        };
+        r.finish()?;
+        self.last_t = last_t;
+        Ok(())
+    }
+
+    fn clone_box(&self) -> Box<dyn Controller> {
+        Box::new(self.clone())
     }
 }

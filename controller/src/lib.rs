@@ -3,23 +3,36 @@
 //! - [`math`]: `S(·)`, `Π(·)`, rotations (Sec. II).
 //! - [`jet`]: truncated Taylor arithmetic for exact time derivatives.
 //! - [`trajectory`]: load references with derivatives to order 5, Definition 1.
-//! - [`params`]: masses, cable length, gains, law options, with the paper's defaults.
+//! - [`params`]: masses, cable length, gains, law options, with the paper's defaults; their
+//!   units and ranges as data in [`fields`].
+//! - [`law`]: [`LawSpec`], which law flies and with what: the one list of laws.
+//! - [`trajectory_spec`]: [`TrajectorySpec`], the load reference as data.
+//! - [`choice`]: closed sets of named choices (laws, models, trajectory kinds), one list each.
+//! - [`state`]: the byte format of a controller's saved state.
 //! - [`types`]: measurement, command, diagnostics, the [`types::Controller`] interface.
 //! - [`ude`]: the control law, eqs (10)-(21) as corrected in design.md §8.
 //! - [`geometric`]: the baseline of Sreenath, Lee and Kumar (CDC 2013).
 //!
 //! Frame: the paper's inertial frame, `e3` down, gravity `+g e3`. No I/O in this crate.
 
+pub mod choice;
+pub mod fields;
 pub mod geometric;
 pub mod jet;
+pub mod law;
 pub mod math;
 pub mod params;
+pub mod state;
 pub mod trajectory;
+pub mod trajectory_spec;
 pub mod types;
 pub mod ude;
 
+pub use choice::Choice;
 pub use geometric::{GeometricController, GeometricGains, GeometricParams};
+pub use law::{LawKind, LawSpec};
 pub use params::{CableFeedforward, DerivativeModel, Gains, LawOptions, ModelParams, UdeParams};
 pub use trajectory::{Trajectory, TrajectoryPoint};
+pub use trajectory_spec::{TrajectoryKind, TrajectorySpec};
 pub use types::{Command, ControlError, ControlOutput, Controller, Diagnostics, Measurement};
 pub use ude::UdeController;

@@ -1,5 +1,8 @@
 //! Parameters as data, with the paper's values (Sec. VI) as documented defaults.
 
+use crate::choice::Choice;
+use crate::fields::{Bound, Field, check_fields};
+use crate::{choice_conversions, field};
 use serde::{Deserialize, Serialize};
 
 /// Physical parameters of the quadrotor-slung-load system. The controller holds the values it
@@ -29,19 +32,42 @@ impl Default for ModelParams {
 }
 
 impl ModelParams {
-    /// An error naming the first parameter that is not finite and positive.
+    /// Every field, with its unit and admissible range (a 1e9 m cable is refused like a
+    /// negative one).
+    pub const FIELDS: [Field<ModelParams>; 4] = [
+        field!(
+            ModelParams,
+            m_q,
+            "kg",
+            Bound::positive(1e3),
+            "Quadrotor mass m_Q"
+        ),
+        field!(
+            ModelParams,
+            m_l,
+            "kg",
+            Bound::positive(1e3),
+            "Load mass m_L"
+        ),
+        field!(
+            ModelParams,
+            ell,
+            "m",
+            Bound::positive(100.0),
+            "Cable length l"
+        ),
+        field!(
+            ModelParams,
+            g,
+            "m/s2",
+            Bound::positive(100.0),
+            "Gravitational acceleration g (along +e3, down)"
+        ),
+    ];
+
+    /// An error naming the first parameter outside its admissible range.
     pub fn validate(&self) -> Result<(), String> {
-        for (name, v) in [
-            ("m_q", self.m_q),
-            ("m_l", self.m_l),
-            ("ell", self.ell),
-            ("g", self.g),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(format!("{name} must be finite and positive, got {v}"));
-            }
-        }
-        Ok(())
+        check_fields("", &Self::FIELDS, self)
     }
 }
 
@@ -90,29 +116,86 @@ impl Default for Gains {
     }
 }
 
+/// Largest admissible UDE-law gain [1/s] (a bandwidth far above any physical loop).
+const GAIN_MAX: f64 = 1e4;
+
 impl Gains {
-    /// An error naming the first gain that is not finite and non-negative.
+    pub const FIELDS: [Field<Gains>; 10] = [
+        field!(
+            Gains,
+            k_p,
+            "1/s",
+            Bound::non_negative(GAIN_MAX),
+            "Position gain k_p in e = k_p e_p + e_v"
+        ),
+        field!(
+            Gains,
+            k_2,
+            "1/s",
+            Bound::non_negative(GAIN_MAX),
+            "Coupling error gain k_2, eq (13)"
+        ),
+        field!(
+            Gains,
+            k_n,
+            "1/s",
+            Bound::non_negative(GAIN_MAX),
+            "Cable direction gain k_n"
+        ),
+        field!(
+            Gains,
+            k_omega,
+            "1/s",
+            Bound::non_negative(GAIN_MAX),
+            "Cable rate gain k_omega"
+        ),
+        field!(
+            Gains,
+            k_psi,
+            "1/s",
+            Bound::non_negative(GAIN_MAX),
+            "Yaw gain k_psi, eq (21)"
+        ),
+        field!(
+            Gains,
+            k_omega_q,
+            "1/s",
+            Bound::non_negative(GAIN_MAX),
+            "Thrust direction gain k_omegaQ, eq (21)"
+        ),
+        field!(
+            Gains,
+            k_l,
+            "1/s",
+            Bound::non_negative(GAIN_MAX),
+            "Load UDE bandwidth k_L, eq (14) (0 turns it off)"
+        ),
+        field!(
+            Gains,
+            k_c,
+            "1/s",
+            Bound::non_negative(GAIN_MAX),
+            "Cable UDE bandwidth k_C (0 turns it off)"
+        ),
+        field!(
+            Gains,
+            k_x,
+            "1/s",
+            Bound::non_negative(GAIN_MAX),
+            "Bandwidth k_X of the filter for the disturbance-aware model's load constant c_L (docs/control-law.md)"
+        ),
+        field!(
+            Gains,
+            k_y,
+            "1/s",
+            Bound::non_negative(GAIN_MAX),
+            "Bandwidth k_Y of the filter for the disturbance-aware model's cable constant c_C (docs/control-law.md)"
+        ),
+    ];
+
+    /// An error naming the first gain outside its admissible range.
     pub fn validate(&self) -> Result<(), String> {
-        let all = [
-            ("k_p", self.k_p),
-            ("k_2", self.k_2),
-            ("k_n", self.k_n),
-            ("k_omega", self.k_omega),
-            ("k_psi", self.k_psi),
-            ("k_omega_q", self.k_omega_q),
-            ("k_l", self.k_l),
-            ("k_c", self.k_c),
-            ("k_x", self.k_x),
-            ("k_y", self.k_y),
-        ];
-        for (name, v) in all {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(format!(
-                    "gain {name} must be finite and non-negative, got {v}"
-                ));
-            }
-        }
-        Ok(())
+        check_fields("gain ", &Self::FIELDS, self)
     }
 }
 
@@ -150,15 +233,61 @@ pub enum DerivativeModel {
     Numerical,
 }
 
-impl DerivativeModel {
-    /// Every model, in the order of the FMU's `options.derivatives` values.
-    pub const ALL: [DerivativeModel; 4] = [
+impl Choice for DerivativeModel {
+    const WHAT: &'static str = "derivative model";
+    /// In the order of the FMU's `options.derivatives` values.
+    const ALL: &'static [Self] = &[
         DerivativeModel::DisturbanceAware,
         DerivativeModel::PaperNominal,
         DerivativeModel::Numerical,
         DerivativeModel::DisturbanceFree,
     ];
+    fn name(self) -> &'static str {
+        match self {
+            DerivativeModel::DisturbanceAware => "disturbance-aware",
+            DerivativeModel::DisturbanceFree => "disturbance-free",
+            DerivativeModel::PaperNominal => "paper-nominal",
+            DerivativeModel::Numerical => "numerical",
+        }
+    }
+    fn help(self) -> &'static str {
+        match self {
+            DerivativeModel::DisturbanceAware => {
+                "exact derivatives along the disturbance-aware closed-loop model (filters gains.k_x, gains.k_y)"
+            }
+            DerivativeModel::DisturbanceFree => {
+                "exact derivatives along the disturbance-free closed-loop model"
+            }
+            DerivativeModel::PaperNominal => {
+                "the paper's nominal definition (unstable, for comparison)"
+            }
+            DerivativeModel::Numerical => {
+                "backward differences low-passed at options.numdiff_cutoff_hz (the ude-numdiff baseline)"
+            }
+        }
+    }
 }
+choice_conversions!(DerivativeModel);
+
+impl Choice for CableFeedforward {
+    const WHAT: &'static str = "cable feedforward";
+    const ALL: &'static [Self] = &[CableFeedforward::Unit, CableFeedforward::KN];
+    fn name(self) -> &'static str {
+        match self {
+            CableFeedforward::Unit => "unit",
+            CableFeedforward::KN => "k-n",
+        }
+    }
+    fn help(self) -> &'static str {
+        match self {
+            CableFeedforward::Unit => {
+                "coefficient 1 of n_d in W, as the Lyapunov derivative (17) implies"
+            }
+            CableFeedforward::KN => "coefficient k_n of n_d in W, as (20) prints",
+        }
+    }
+}
+choice_conversions!(CableFeedforward);
 
 /// Variants of the law that the paper's text leaves open or prints differently.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -194,13 +323,25 @@ pub struct UdeParams {
     pub yaw_d: f64,
 }
 
+impl LawOptions {
+    pub const FIELDS: [Field<LawOptions>; 1] = [field!(
+        LawOptions,
+        numdiff_cutoff_hz,
+        "Hz",
+        Bound::positive(1e6),
+        "Cut-off of the first-order low-pass on each numerical derivative (options.derivatives = numerical)"
+    )];
+
+    pub fn validate(&self) -> Result<(), String> {
+        check_fields("", &Self::FIELDS, self)
+    }
+}
+
 impl UdeParams {
     pub fn validate(&self) -> Result<(), String> {
         self.model.validate()?;
         self.gains.validate()?;
-        if !self.yaw_d.is_finite() {
-            return Err(format!("yaw_d must be finite, got {}", self.yaw_d));
-        }
-        Ok(())
+        self.options.validate()?;
+        Bound::FINITE.check("yaw_d", "rad", self.yaw_d)
     }
 }

@@ -152,6 +152,27 @@ pub trait Controller: Send {
     ) -> Result<ControlOutput, ControlError>;
     /// Forget all internal state (back to just-constructed).
     fn reset(&mut self);
-    /// A short name (`ude`, `nominal`, ...).
+    /// A short name (`ude`, `geometric`).
     fn name(&self) -> &'static str;
+    /// Everything the controller carries between updates, as opaque versioned bytes
+    /// (see [`crate::state`]). Parameters are not included: restore into a controller built
+    /// from the same [`crate::LawSpec`].
+    fn save_state(&self) -> Vec<u8>;
+    /// Replace the state with one [`Controller::save_state`] wrote; on error the state is
+    /// unchanged and the message says what was wrong (another law, another version, truncated).
+    fn restore_state(&mut self, bytes: &[u8]) -> Result<(), String>;
+    /// A copy behind a new box (state and parameters).
+    fn clone_box(&self) -> Box<dyn Controller>;
+}
+
+impl Clone for Box<dyn Controller> {
+    fn clone(&self) -> Self {
+        self.clone_box()
+    }
+}
+
+impl std::fmt::Debug for dyn Controller {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Controller({})", self.name())
+    }
 }

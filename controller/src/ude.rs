@@ -22,6 +22,7 @@
 use crate::jet::{Jet, VJet};
 use crate::math::{e3, project_out, wrap_angle, yaw_of};
 use crate::params::{CableFeedforward, DerivativeModel, Gains, ModelParams, UdeParams};
+use crate::state::{StateReader, StateWriter};
 use crate::trajectory::TrajectoryPoint;
 use crate::types::{
     Command, ControlError, ControlOutput, Controller, Diagnostics, Measurement, check_inputs,
@@ -747,5 +748,80 @@ impl Controller for UdeController {
 
     fn name(&self) -> &'static str {
         "ude"
+    }
+
+    /// Format 1: the four UDE filters (`t`, `Δ̂_L`, `Δ̂_C`, `y_L`, `y_C`, `a_L`, `a_C`, `c_L`,
+    /// `c_C`, `a_X`, `a_Y`, and the rates of `a_X`, `a_Y`), then the numerical differentiator
+    /// (`t`, the last samples of `F_xd`, `ω_d`, `r_d`, their filtered rates, the valid samples
+    /// seen of each), each after a presence flag.
+    fn save_state(&self) -> Vec<u8> {
+        let mut w = StateWriter::new(self.name(), 1);
+        match &self.filters {
+            None => w.u8(0),
+            Some(f) => {
+                w.u8(1);
+                w.f64(f.t);
+                for v in [
+                    f.delta_l, f.delta_c, f.y_l, f.y_c, f.a_l, f.a_c, f.c_l, f.c_c, f.a_x, f.a_y,
+                    f.a_x_rate, f.a_y_rate,
+                ] {
+                    w.v3(&v);
+                }
+            }
+        }
+        match &self.numerical {
+            None => w.u8(0),
+            Some(n) => {
+                w.u8(1);
+                w.f64(n.t);
+                for v in n.values.iter().chain(n.rates.iter()) {
+                    w.v3(v);
+                }
+                for s in n.seen {
+                    w.u8(s);
+                }
+            }
+        }
+        w.finish()
+    }
+
+    fn restore_state(&mut self, bytes: &[u8]) -> Result<(), String> {
+        let mut r = StateReader::new(bytes, self.name(), 1)?;
+        let filters = if r.flag("UDE filters")? {
+            Some(UdeFilters {
+                t: r.f64()?,
+                delta_l: r.v3()?,
+                delta_c: r.v3()?,
+                y_l: r.v3()?,
+                y_c: r.v3()?,
+                a_l: r.v3()?,
+                a_c: r.v3()?,
+                c_l: r.v3()?,
+                c_c: r.v3()?,
+                a_x: r.v3()?,
+                a_y: r.v3()?,
+                a_x_rate: r.v3()?,
+                a_y_rate: r.v3()?,
+            })
+        } else {
+            None
+        };
+        let numerical = if r.flag("differentiator")? {
+            Some(NumericalDerivatives {
+                t: r.f64()?,
+                values: [r.v3()?, r.v3()?, r.v3()?],
+                rates: [r.v3()?, r.v3()?, r.v3()?],
+                seen: [r.u8()?, r.u8()?, r.u8()?],
+            })
+        } else {
+            None
+        };
+        r.finish()?;
+        (self.filters, self.numerical) = (filters, numerical);
+        Ok(())
+    }
+
+    fn clone_box(&self) -> Box<dyn Controller> {
+        Box::new(self.clone())
     }
 }

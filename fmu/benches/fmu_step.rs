@@ -22,7 +22,7 @@ fn library() -> FmiLibrary {
 fn do_step(c: &mut Criterion) {
     let lib = library();
     let ix = variables().index;
-    let inst = HostInstance::new(&lib, "bench", &guid(), false).unwrap();
+    let inst = HostInstance::new(&lib, "bench", guid(), false).unwrap();
     let mut inputs: Vec<u32> = Vec::new();
     for g in [
         ix.load_position,

@@ -5,6 +5,7 @@
 use crate::variables::{Causality, Kind, UNITS, Variability, Variable, variables};
 use sha2::{Digest, Sha256};
 use std::fmt::Write;
+use std::sync::OnceLock;
 
 /// The FMU's model identifier: the binary is `binaries/linux64/QslsUdeController.so`.
 pub const MODEL_IDENTIFIER: &str = "QslsUdeController";
@@ -78,7 +79,24 @@ fn xml_with_guid(guid: &str) -> String {
         }
         let _ = writeln!(x, r#"    <Unit name="{name}"><BaseUnit{attrs}/></Unit>"#);
     }
-    x += "  </UnitDefinitions>\n  <LogCategories>\n";
+    x += "  </UnitDefinitions>\n";
+    if !vars.types.is_empty() {
+        x += "  <TypeDefinitions>\n";
+        for t in &vars.types {
+            let _ = writeln!(x, r#"    <SimpleType name="{}">"#, t.name);
+            x += "      <Enumeration>\n";
+            for (value, (name, desc)) in t.items.iter().enumerate() {
+                let _ = writeln!(
+                    x,
+                    r#"        <Item name="{name}" value="{value}" description="{}"/>"#,
+                    escape(desc)
+                );
+            }
+            x += "      </Enumeration>\n    </SimpleType>\n";
+        }
+        x += "  </TypeDefinitions>\n";
+    }
+    x += "  <LogCategories>\n";
     for (name, desc) in LOG_CATEGORIES {
         let _ = writeln!(
             x,
@@ -87,6 +105,7 @@ fn xml_with_guid(guid: &str) -> String {
         );
     }
     x += "  </LogCategories>\n";
+
     x += "  <DefaultExperiment startTime=\"0\" stopTime=\"60\" stepSize=\"0.001\"/>\n";
     x += "  <ModelVariables>\n";
     for (vr, v) in vars.list.iter().enumerate() {
@@ -105,6 +124,9 @@ fn xml_with_guid(guid: &str) -> String {
             escape(&v.description)
         );
         let mut attrs = String::new();
+        if let Some(t) = v.enumeration {
+            let _ = write!(attrs, r#" declaredType="{}""#, vars.types[t].name);
+        }
         if v.kind == Kind::Real && !v.unit.is_empty() {
             let _ = write!(attrs, r#" unit="{}""#, v.unit);
         }
@@ -116,20 +138,23 @@ fn xml_with_guid(guid: &str) -> String {
             };
             let _ = write!(attrs, r#" start="{start}""#);
         }
-        for (a, bound) in [("min", v.min), ("max", v.max)] {
-            if let Some(b) = bound {
-                let b = if v.kind == Kind::Integer {
-                    format!("{}", b as i64)
-                } else {
-                    fmt_num(b)
-                };
-                let _ = write!(attrs, r#" {a}="{b}""#);
+        // an enumeration's range is its items; a Real's or Integer's the finite ends of its bound
+        if v.enumeration.is_none() {
+            for (a, end) in [("min", v.bound.min), ("max", v.bound.max)] {
+                if end.is_finite() {
+                    let end = if v.kind == Kind::Integer {
+                        format!("{}", end as i64)
+                    } else {
+                        fmt_num(end)
+                    };
+                    let _ = write!(attrs, r#" {a}="{end}""#);
+                }
             }
         }
-        let tag = if v.kind == Kind::Real {
-            "Real"
-        } else {
-            "Integer"
+        let tag = match (v.kind, v.enumeration) {
+            (_, Some(_)) => "Enumeration",
+            (Kind::Real, None) => "Real",
+            (Kind::Integer, None) => "Integer",
         };
         let _ = writeln!(x, "      <{tag}{attrs}/>\n    </ScalarVariable>");
     }
@@ -160,8 +185,14 @@ fn xml_with_guid(guid: &str) -> String {
     x
 }
 
-/// The GUID: the first 128 bits of SHA-256 of the description written without one.
-pub fn guid() -> String {
+/// The GUID: the first 128 bits of SHA-256 of the description written without one. Computed
+/// once per process.
+pub fn guid() -> &'static str {
+    static GUID: OnceLock<String> = OnceLock::new();
+    GUID.get_or_init(compute_guid)
+}
+
+fn compute_guid() -> String {
     let h = Sha256::digest(xml_with_guid("").as_bytes());
     let hex: String = h.iter().take(16).map(|b| format!("{b:02x}")).collect();
     format!(
@@ -174,9 +205,10 @@ pub fn guid() -> String {
     )
 }
 
-/// `modelDescription.xml`.
-pub fn model_description() -> String {
-    xml_with_guid(&guid())
+/// `modelDescription.xml` (computed once per process).
+pub fn model_description() -> &'static str {
+    static XML: OnceLock<String> = OnceLock::new();
+    XML.get_or_init(|| xml_with_guid(guid()))
 }
 
 /// `documentation/index.html`: what the FMU is and every variable.
@@ -190,8 +222,8 @@ pub fn documentation_html() -> String {
 Connect the measured load and quadrotor states (positions, velocities, attitude quaternion [w, x, y, z], \
 in the inertial frame with e3 pointing <b>down</b>) to the inputs; apply <code>command.thrust</code> (along -R e3) \
 and <code>command.body_rates</code> (body frame) to your quadrotor's rate controller. \
-<code>controller.law</code> = 1 runs the geometric baseline (Sreenath, Lee and Kumar, CDC 2013) instead, \
-with its gains <code>geometric.*</code>.</p>\n";
+<code>controller.law</code> = geometric runs the geometric baseline (Sreenath, Lee and Kumar, CDC 2013) instead, \
+with its gains <code>geometric.*</code>; the other items are the UDE law's baselines.</p>\n";
     h += "<h2>Semantics</h2><ul>\
 <li><code>fmi2DoStep(t, h)</code> samples the inputs set at <i>t</i> on every point of the grid startTime + k&middot;<code>control.period</code> in [t, t+h) and updates the law there; the outputs are the command of the last sample. With h = control.period this is the usual sample-and-hold controller; any h is allowed.</li>\
 <li>After <code>fmi2ExitInitializationMode</code> the outputs already hold the command for the initial inputs.</li>\

@@ -145,8 +145,10 @@ impl Instance {
                 return self.error(&format!("{func}: {e}; nothing was set"));
             }
         }
-        self.model.apply_set(vrs, values);
-        Status::Ok
+        match self.model.apply_set(vrs, values) {
+            Ok(()) => Status::Ok,
+            Err(e) => self.error(&format!("{func}: {e}; nothing was set")),
+        }
     }
 
     pub fn setup_experiment(&mut self, start_time: f64) -> Status {

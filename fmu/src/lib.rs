@@ -6,10 +6,12 @@
 //! - [`instance`]: one instance: state machine, logging (safe Rust).
 //! - [`snapshot`]: the serialised FMU state format.
 //! - [`fmi2`]: the 34 exported C functions, each guarded.
-//! - [`host`]: a minimal Rust host that loads the built library through the C ABI.
+//! - `host` (feature `host`, for tests and benchmarks): a minimal Rust host that loads the
+//!   built library through the C ABI.
 
 pub mod description;
 pub mod fmi2;
+#[cfg(feature = "host")]
 pub mod host;
 pub mod instance;
 pub mod model;

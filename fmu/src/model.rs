@@ -1,15 +1,15 @@
 //! The FMU's model: how FMI variables map to the controller's measurement, reference and
 //! command, and how the law is sampled inside `fmi2DoStep`. No FMI plumbing here.
 
-use crate::variables::{Causality, Index, Kind, Variability, Variables, variables};
-use controller::trajectory::{ConstantSpeed, FigureEight, Hover, Line, Viviani, feasibility_p};
-use controller::ude::{NumericalDerivatives, UdeFilters};
+use crate::variables::{
+    Causality, Index, Kind, ReferenceSource, Variability, Variables, variables,
+};
+use controller::trajectory::feasibility_p;
 use controller::{
-    CableFeedforward, ControlError, ControlOutput, Controller, DerivativeModel, Gains,
-    GeometricController, GeometricGains, GeometricParams, LawOptions, Measurement, ModelParams,
-    Trajectory, TrajectoryPoint, UdeController, UdeParams,
+    Controller, LawSpec, Measurement, Trajectory, TrajectoryKind, TrajectoryPoint, TrajectorySpec,
 };
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
+use std::sync::Arc;
 
 /// The rotation matrix of an attitude quaternion `[w, x, y, z]` (body to inertial), normalised.
 /// Hosts that compare against the in-process controller must use this same conversion.
@@ -30,69 +30,6 @@ pub fn attitude_from_quaternion(q: [f64; 4]) -> Result<Matrix3<f64>, String> {
 pub fn quaternion_from_attitude(r: &Matrix3<f64>) -> [f64; 4] {
     let q = UnitQuaternion::from_matrix(r);
     [q.w, q.i, q.j, q.k]
-}
-
-/// The built-in reference (`trajectory.*` parameters).
-#[derive(Clone, Debug)]
-enum Builtin {
-    Hover(Hover),
-    Line(Line),
-    Lissajous(ConstantSpeed<Viviani>),
-    FigureEight(ConstantSpeed<FigureEight>),
-}
-
-impl Builtin {
-    fn sample(&self, t: f64) -> TrajectoryPoint {
-        match self {
-            Builtin::Hover(x) => x.sample(t),
-            Builtin::Line(x) => x.sample(t),
-            Builtin::Lissajous(x) => x.sample(t),
-            Builtin::FigureEight(x) => x.sample(t),
-        }
-    }
-}
-
-/// The law the FMU runs (`controller.law`). One implementation of each law serves the
-/// simulators and the FMU; this only chooses between them.
-#[derive(Clone, Debug)]
-pub enum Law {
-    Ude(UdeController),
-    Geometric(GeometricController),
-}
-
-impl Law {
-    fn update(
-        &mut self,
-        t: f64,
-        m: &Measurement,
-        r: &TrajectoryPoint,
-    ) -> Result<ControlOutput, ControlError> {
-        match self {
-            Law::Ude(c) => c.update(t, m, r),
-            Law::Geometric(c) => c.update(t, m, r),
-        }
-    }
-    /// The masses and cable length the law believes.
-    pub fn model(&self) -> &ModelParams {
-        match self {
-            Law::Ude(c) => &c.params.model,
-            Law::Geometric(c) => &c.params.model,
-        }
-    }
-    /// The UDE filter states (state the UDE law carries between samples).
-    pub fn filters(&self) -> Option<&UdeFilters> {
-        match self {
-            Law::Ude(c) => c.filters(),
-            Law::Geometric(_) => None,
-        }
-    }
-    /// The `ude-numdiff` differentiator's states (the rest of the UDE law's state).
-    pub fn numerical(&self) -> Option<&NumericalDerivatives> {
-        match self {
-            Law::Ude(c) => c.numerical(),
-            Law::Geometric(_) => None,
-        }
-    }
 }
 
 /// How close (in control periods) a step's end may come to a grid point and still leave it
@@ -117,11 +54,16 @@ pub enum Phase {
 /// Values of every variable, the controller, and the sampling clock.
 #[derive(Clone, Debug)]
 pub struct Model {
-    pub vars: Variables,
+    /// The variable table (one per process).
+    pub vars: &'static Variables,
     /// Value of each variable, by value reference (Integers stored exactly as f64).
     pub values: Vec<f64>,
-    pub controller: Law,
-    builtin: Option<Builtin>,
+    /// What the law was built from (the believed model serves `P(t)`).
+    pub spec: LawSpec,
+    /// The law `controller.law` names (one implementation of each law serves the simulators
+    /// and the FMU; this only holds it).
+    pub controller: Box<dyn Controller>,
+    builtin: Option<Arc<dyn Trajectory>>,
     /// `startTime` [s].
     pub t0: f64,
     /// Current communication point [s].
@@ -141,10 +83,12 @@ impl Model {
     pub fn new() -> Self {
         let vars = variables();
         let values = vars.list.iter().map(|v| v.start).collect();
+        let spec = LawSpec::default();
         Model {
             vars,
             values,
-            controller: Law::Ude(UdeController::new(UdeParams::default())),
+            controller: spec.build(),
+            spec,
             builtin: None,
             t0: 0.0,
             time: 0.0,
@@ -152,12 +96,16 @@ impl Model {
         }
     }
 
-    fn ix(&self) -> &Index {
+    fn ix(&self) -> &'static Index {
         &self.vars.index
     }
 
     fn v3(&self, vr: [usize; 3]) -> Vector3<f64> {
         Vector3::new(self.values[vr[0]], self.values[vr[1]], self.values[vr[2]])
+    }
+
+    fn a3(&self, vr: [usize; 3]) -> [f64; 3] {
+        vr.map(|i| self.values[i])
     }
 
     fn put3(&mut self, vr: [usize; 3], v: Vector3<f64>) {
@@ -166,7 +114,7 @@ impl Model {
         }
     }
 
-    /// Check that `vr` exists and has type `kind`.
+    /// Check that `vr` exists and is accessed as `kind` (enumerations as Integer).
     pub fn check_vr(&self, vr: u32, kind: Kind) -> Result<usize, String> {
         let i = vr as usize;
         match self.vars.list.get(i) {
@@ -207,113 +155,73 @@ impl Model {
         if kind == Kind::Integer && value.fract() != 0.0 {
             return Err(format!("{} must be a whole number, got {value}", v.name));
         }
-        v.check(value)?;
+        v.check(value, &self.vars.types)?;
         Ok(i)
     }
 
-    /// Write values already checked with [`Model::check_set`]; tunables take effect at once.
-    pub fn apply_set(&mut self, vrs: &[u32], values: &[f64]) {
+    /// Write values already checked with [`Model::check_set`]; tunables take effect at once
+    /// (the law is rebuilt from the new spec and keeps its state).
+    /// On error nothing is changed.
+    pub fn apply_set(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
+        let before = self.values.clone();
         let mut tunable = false;
         for (&vr, &v) in vrs.iter().zip(values) {
             self.values[vr as usize] = v;
             tunable |= self.vars.list[vr as usize].variability == Variability::Tunable;
         }
         if tunable && self.builtin.is_some() {
-            let (gains, geometric) = (self.gains(), self.geometric_gains());
-            let yaw_d = self.values[self.ix().yaw_d];
-            match &mut self.controller {
-                Law::Ude(c) => (c.params.gains, c.params.yaw_d) = (gains, yaw_d),
-                Law::Geometric(c) => (c.params.gains, c.params.yaw_d) = (geometric, yaw_d),
+            let rebuilt = self.law_spec().and_then(|spec| {
+                let mut c = spec.build();
+                c.restore_state(&self.controller.save_state())?;
+                Ok((spec, c))
+            });
+            match rebuilt {
+                Ok((spec, c)) => (self.spec, self.controller) = (spec, c),
+                Err(e) => {
+                    self.values = before;
+                    return Err(e);
+                }
             }
         }
+        Ok(())
     }
 
-    fn gains(&self) -> Gains {
-        let g = self.ix().gains.map(|vr| self.values[vr]);
-        Gains {
-            k_p: g[0],
-            k_2: g[1],
-            k_n: g[2],
-            k_omega: g[3],
-            k_psi: g[4],
-            k_omega_q: g[5],
-            k_l: g[6],
-            k_c: g[7],
-            k_x: g[8],
-            k_y: g[9],
+    /// The law's spec from the parameters' values, through each variable's binding.
+    pub fn law_spec(&self) -> Result<LawSpec, String> {
+        let mut spec = LawSpec::default();
+        for (v, value) in self.vars.list.iter().zip(&self.values) {
+            if let Some(bind) = &v.bind {
+                bind.write(&mut spec, *value)
+                    .map_err(|e| format!("{} = {e}", v.name))?;
+            }
         }
+        spec.validate()?;
+        Ok(spec)
     }
 
-    fn geometric_gains(&self) -> GeometricGains {
-        let g = self.ix().geometric_gains.map(|vr| self.values[vr]);
-        GeometricGains {
-            k_x: g[0],
-            k_v: g[1],
-            k_q: g[2],
-            k_omega: g[3],
-            k_r: g[4],
-        }
-    }
-
-    /// The law chosen by `controller.law`, built from the variables, with no state.
-    fn build_law(&self) -> Law {
-        let p = self.ude_params();
-        if self.values[self.ix().law] == 1.0 {
-            Law::Geometric(GeometricController::new(GeometricParams {
-                model: p.model,
-                gains: self.geometric_gains(),
-                yaw_d: p.yaw_d,
-            }))
-        } else {
-            Law::Ude(UdeController::new(p))
-        }
-    }
-
-    /// The UDE law's parameters from the variables (the model and yaw also serve the geometric law).
-    pub fn ude_params(&self) -> UdeParams {
+    /// The built-in reference from the `trajectory.*` parameters.
+    pub fn trajectory_spec(&self) -> Result<TrajectorySpec, String> {
         let ix = self.ix();
-        let val = |vr: usize| self.values[vr];
-        UdeParams {
-            model: ModelParams {
-                m_q: val(ix.m_q),
-                m_l: val(ix.m_l),
-                ell: val(ix.ell),
-                g: val(ix.g),
-            },
-            gains: self.gains(),
-            options: LawOptions {
-                // the variable's range (0..=3) was checked when it was set
-                derivatives: DerivativeModel::ALL[val(ix.option_derivatives) as usize],
-                numdiff_cutoff_hz: val(ix.option_numdiff_cutoff),
-                cable_feedforward: if val(ix.option_cable_feedforward) == 1.0 {
-                    CableFeedforward::KN
-                } else {
-                    CableFeedforward::Unit
-                },
-            },
-            yaw_d: val(ix.yaw_d),
-        }
+        let kind = TrajectoryKind::try_from(self.values[ix.trajectory_kind] as i64)
+            .map_err(|e| format!("trajectory.kind = {e}"))?;
+        Ok(TrajectorySpec::from_parts(
+            kind,
+            self.a3(ix.trajectory_offset),
+            self.a3(ix.trajectory_velocity),
+            self.values[ix.trajectory_speed],
+        ))
     }
 
-    fn build_builtin(&self) -> Builtin {
-        let ix = self.ix();
-        let offset = self.v3(ix.trajectory_offset);
-        let speed = self.values[ix.trajectory_speed];
-        match self.values[ix.trajectory_kind] as i64 {
-            0 => Builtin::Hover(Hover { position: offset }),
-            1 => Builtin::Line(Line {
-                start: offset,
-                velocity: self.v3(ix.trajectory_velocity),
-            }),
-            3 => Builtin::FigureEight(ConstantSpeed::new(FigureEight, speed, offset)),
-            _ => Builtin::Lissajous(ConstantSpeed::new(Viviani, speed, offset)),
-        }
+    fn reference_source(&self) -> Result<ReferenceSource, String> {
+        ReferenceSource::try_from(self.values[self.ix().reference_source] as i64)
+            .map_err(|e| format!("reference.source = {e}"))
     }
 
     /// Freeze the fixed parameters and compute the initial outputs from the current inputs.
     pub fn initialize(&mut self, t0: f64) -> Result<(), String> {
-        self.controller = self.build_law();
-        self.builtin = Some(self.build_builtin());
+        self.spec = self.law_spec()?;
+        self.controller = self.spec.build();
+        self.builtin = Some(Arc::from(self.trajectory_spec()?.build()));
         self.t0 = t0;
         self.time = t0;
         self.next_sample = 0;
@@ -330,23 +238,18 @@ impl Model {
         Ok(())
     }
 
-    /// Restore the derived objects after the values were replaced (FMU state restore).
-    pub fn rebuild(
-        &mut self,
-        initialized: bool,
-        filters: Option<UdeFilters>,
-        numerical: Option<NumericalDerivatives>,
-    ) {
-        self.controller = self.build_law();
-        if let Law::Ude(c) = &mut self.controller {
-            c.set_filters(filters);
-            c.set_numerical(numerical);
-        }
-        self.builtin = if initialized {
-            Some(self.build_builtin())
+    /// Restore the derived objects after the values were replaced (FMU state restore): once
+    /// initialised, the law from the parameters (before, the default law, as [`Model::new`]
+    /// holds it), its state from `controller_state`.
+    pub fn rebuild(&mut self, initialized: bool, controller_state: &[u8]) -> Result<(), String> {
+        (self.spec, self.builtin) = if initialized {
+            let builtin: Arc<dyn Trajectory> = Arc::from(self.trajectory_spec()?.build());
+            (self.law_spec()?, Some(builtin))
         } else {
-            None
+            (LawSpec::default(), None)
         };
+        self.controller = self.spec.build();
+        self.controller.restore_state(controller_state)
     }
 
     fn measurement(&self) -> Result<Measurement, String> {
@@ -361,29 +264,28 @@ impl Model {
         })
     }
 
-    fn reference(&self, t: f64) -> TrajectoryPoint {
+    fn reference(&self, t: f64) -> Result<TrajectoryPoint, String> {
         let ix = self.ix();
-        if self.values[ix.reference_source] == 1.0 {
-            TrajectoryPoint {
+        Ok(match self.reference_source()? {
+            ReferenceSource::Inputs => TrajectoryPoint {
                 p: ix.reference.map(|vr| self.v3(vr)),
-            }
-        } else {
-            match &self.builtin {
+            },
+            ReferenceSource::Builtin => match &self.builtin {
                 Some(b) => b.sample(t),
-                None => self.build_builtin().sample(t),
-            }
-        }
+                None => self.trajectory_spec()?.build().sample(t),
+            },
+        })
     }
 
     /// One control sample at `t`: the law on the current inputs, outputs written.
     fn sample(&mut self, t: f64) -> Result<(), String> {
         let m = self.measurement()?;
-        let reference = self.reference(t);
+        let reference = self.reference(t)?;
         let out = self
             .controller
             .update(t, &m, &reference)
             .map_err(|e| format!("control law at t = {t} s: {e}"))?;
-        let ix = self.ix().clone();
+        let ix = self.ix();
         let d = &out.diagnostics;
         self.values[ix.thrust] = out.command.thrust;
         self.put3(ix.body_rates, out.command.body_rates);
@@ -393,12 +295,11 @@ impl Model {
         self.put3(ix.delta_c_hat, d.delta_c_hat);
         self.put3(ix.n_d, d.n_d);
         self.values[ix.t_x] = d.t_x;
-        let p = feasibility_p(&reference, self.controller.model());
+        let p = feasibility_p(&reference, &self.spec.model);
         self.values[ix.max_feasibility_p] = self.values[ix.max_feasibility_p].max(p);
         self.values[ix.samples] += 1.0;
         Ok(())
     }
-
     /// The control period [s].
     pub fn period(&self) -> f64 {
         self.values[self.ix().control_period]

@@ -9,22 +9,19 @@
 //! f64 × 3      last successful time, t0, time
 //! u64          index of the next control sample
 //! u32 + f64s   every variable's value, by value reference
-//! u8 + f64×37  UDE filters present, then t, Δ̂_L, Δ̂_C, y_L, y_C, a_L, a_C, c_L, c_C, a_X, a_Y,
-//!              and the rates of a_X, a_Y
-//! u8 + f64×19  numerical differentiator present (options.derivatives = 2), then t, the last
-//! + u8×3       samples of F_xd, ω_d, r_d, their filtered rates, and the valid samples seen of each
+//! u32 + bytes  the controller's own saved state (`Controller::save_state`: a header naming the
+//!              law and its format version, then what that law carries between updates)
 //! ```
 
 use crate::description::guid;
 use crate::instance::{Snapshot, State, Status};
 use crate::model::Model;
-use controller::ude::{NumericalDerivatives, UdeFilters};
-use nalgebra::Vector3;
+use controller::state::StateReader;
 
 const MAGIC: &[u8; 8] = b"QSLSFMU\0";
-/// 3: the disturbance-aware model's filters (c_L, c_C, a_X, a_Y and their rates) joined the UDE
-/// filters, and the differentiator counts its valid samples.
-const VERSION: u32 = 3;
+/// 4: the controller's state is its own opaque `save_state` (3 serialised the UDE law's filters
+/// here, field by field).
+const VERSION: u32 = 4;
 
 fn state_code(s: State) -> u8 {
     match s {
@@ -67,75 +64,15 @@ pub fn serialize(s: &Snapshot) -> Vec<u8> {
     for x in &s.model.values {
         b.extend_from_slice(&x.to_le_bytes());
     }
-    match s.model.controller.filters() {
-        None => b.push(0),
-        Some(f) => {
-            b.push(1);
-            b.extend_from_slice(&f.t.to_le_bytes());
-            for v in [
-                f.delta_l, f.delta_c, f.y_l, f.y_c, f.a_l, f.a_c, f.c_l, f.c_c, f.a_x, f.a_y,
-                f.a_x_rate, f.a_y_rate,
-            ] {
-                for x in v.iter() {
-                    b.extend_from_slice(&x.to_le_bytes());
-                }
-            }
-        }
-    }
-    match s.model.controller.numerical() {
-        None => b.push(0),
-        Some(n) => {
-            b.push(1);
-            b.extend_from_slice(&n.t.to_le_bytes());
-            for v in n.values.iter().chain(n.rates.iter()) {
-                for x in v.iter() {
-                    b.extend_from_slice(&x.to_le_bytes());
-                }
-            }
-            b.extend_from_slice(&n.seen);
-        }
-    }
+    let law = s.model.controller.save_state();
+    b.extend_from_slice(&(law.len() as u32).to_le_bytes());
+    b.extend_from_slice(&law);
     b
-}
-
-struct Reader<'a> {
-    b: &'a [u8],
-    at: usize,
-}
-
-impl Reader<'_> {
-    fn take(&mut self, n: usize) -> Result<&[u8], String> {
-        let end = self.at.checked_add(n).filter(|&e| e <= self.b.len());
-        let end = end.ok_or_else(|| {
-            format!(
-                "state is truncated: needs {n} more bytes at offset {}",
-                self.at
-            )
-        })?;
-        let s = &self.b[self.at..end];
-        self.at = end;
-        Ok(s)
-    }
-    fn u8(&mut self) -> Result<u8, String> {
-        Ok(self.take(1)?[0])
-    }
-    fn u32(&mut self) -> Result<u32, String> {
-        Ok(u32::from_le_bytes(self.take(4)?.try_into().unwrap()))
-    }
-    fn u64(&mut self) -> Result<u64, String> {
-        Ok(u64::from_le_bytes(self.take(8)?.try_into().unwrap()))
-    }
-    fn f64(&mut self) -> Result<f64, String> {
-        Ok(f64::from_le_bytes(self.take(8)?.try_into().unwrap()))
-    }
-    fn v3(&mut self) -> Result<Vector3<f64>, String> {
-        Ok(Vector3::new(self.f64()?, self.f64()?, self.f64()?))
-    }
 }
 
 /// A snapshot from bytes, or why they are not one of ours.
 pub fn deserialize(bytes: &[u8]) -> Result<Snapshot, String> {
-    let mut r = Reader { b: bytes, at: 0 };
+    let mut r = StateReader::raw(bytes);
     if r.take(8)? != MAGIC {
         return Err("not a qsls FMU state (bad magic)".into());
     }
@@ -169,46 +106,14 @@ pub fn deserialize(bytes: &[u8]) -> Result<Snapshot, String> {
     for i in 0..count {
         model.values[i] = r.f64()?;
     }
-    let filters = match r.u8()? {
-        0 => None,
-        1 => Some(UdeFilters {
-            t: r.f64()?,
-            delta_l: r.v3()?,
-            delta_c: r.v3()?,
-            y_l: r.v3()?,
-            y_c: r.v3()?,
-            a_l: r.v3()?,
-            a_c: r.v3()?,
-            c_l: r.v3()?,
-            c_c: r.v3()?,
-            a_x: r.v3()?,
-            a_y: r.v3()?,
-            a_x_rate: r.v3()?,
-            a_y_rate: r.v3()?,
-        }),
-        c => return Err(format!("bad filter flag {c}")),
-    };
-    let numerical = match r.u8()? {
-        0 => None,
-        1 => Some(NumericalDerivatives {
-            t: r.f64()?,
-            values: [r.v3()?, r.v3()?, r.v3()?],
-            rates: [r.v3()?, r.v3()?, r.v3()?],
-            seen: [r.u8()?, r.u8()?, r.u8()?],
-        }),
-        c => return Err(format!("bad differentiator flag {c}")),
-    };
-    if r.at != bytes.len() {
-        return Err(format!(
-            "{} trailing bytes after the state",
-            bytes.len() - r.at
-        ));
-    }
+    let n = r.u32()? as usize;
+    let law = r.take(n)?;
+    r.finish()?;
     model.t0 = t0;
     model.time = time;
     model.next_sample = next_sample;
     let initialized = !matches!(state, State::Instantiated | State::InitializationMode);
-    model.rebuild(initialized, filters, numerical);
+    model.rebuild(initialized, law)?;
     Ok(Snapshot {
         state,
         model,

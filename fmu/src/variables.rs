@@ -1,8 +1,23 @@
-//! The FMU's variables: one table, from which both the Rust side (value references, the
-//! [`Index`] the model reads through) and `modelDescription.xml` are generated.
+//! The FMU's variables: one declarative table, from which both the Rust side (value references,
+//! the [`Index`] the model reads through, the bindings into [`LawSpec`]) and
+//! `modelDescription.xml` are generated.
+//!
+//! The law's parameters are not spelled here: they are the [`Field`] tables of the parameter
+//! structs (`ModelParams::FIELDS`, `Gains::FIELDS`, ...), so their start values are the structs'
+//! `Default` and their ranges the structs' validation. Choices (`controller.law`,
+//! `options.derivatives`, `trajectory.kind`, ...) are FMI `<Enumeration>` types generated from
+//! the Rust enums' [`Choice::ALL`].
 //!
 //! Value references are positions in the table. Names are structured (`load.position[1]`,
-//! 1-based), units are declared in `UnitDefinitions`, frames are the paper's (`e3` down).
+//! 1-based), units are declared in `UnitDefinitions`, frames are the paper's (`e3` down). The
+//! table is built once per process ([`variables`]).
+
+use controller::fields::{Bound, Field};
+use controller::{
+    CableFeedforward, Choice, DerivativeModel, Gains, GeometricGains, LawKind, LawOptions, LawSpec,
+    ModelParams, TrajectoryKind,
+};
+use std::sync::OnceLock;
 
 /// FMI 2 causality.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -25,29 +40,103 @@ pub enum Variability {
     Discrete,
 }
 
-/// FMI 2 base type.
+/// The FMI accessor a variable is read and written with (`fmi2GetReal`, `fmi2GetInteger`).
+/// Enumerations are accessed as Integers.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Kind {
     Real,
     Integer,
 }
 
+/// An FMI `<Enumeration>` type generated from a [`Choice`]: items in `ALL` order, values 0, 1, ...
+#[derive(Clone, Debug)]
+pub struct EnumType {
+    /// The `SimpleType` name (`LawKind`).
+    pub name: &'static str,
+    /// `(name, description)` of each item; the value is the position.
+    pub items: Vec<(&'static str, &'static str)>,
+    /// Decode with the enum's `TryFrom<i64>`: an error for a value that is no item.
+    pub decode: fn(i64) -> Result<(), String>,
+}
+
+fn decode_as<T: Choice>(v: i64) -> Result<(), String> {
+    T::from_value(v).map(|_| ())
+}
+
+/// The enumeration type of `T`.
+pub fn enum_type<T: Choice>(name: &'static str) -> EnumType {
+    EnumType {
+        name,
+        items: T::ALL.iter().map(|c| (c.name(), c.help())).collect(),
+        decode: decode_as::<T>,
+    }
+}
+
+/// Where a parameter's value goes in the [`LawSpec`] the FMU builds its law from.
+#[derive(Clone, Copy)]
+pub enum Bind {
+    Model(&'static Field<ModelParams>),
+    Gain(&'static Field<Gains>),
+    Geometric(&'static Field<GeometricGains>),
+    Options(&'static Field<LawOptions>),
+    YawD,
+    Law,
+    Derivatives,
+    CableFeedforward,
+}
+
+impl Bind {
+    /// The value in `spec` (for enumerations: the item's value).
+    pub fn read(&self, spec: &LawSpec) -> f64 {
+        match self {
+            Bind::Model(f) => (f.get)(&spec.model),
+            Bind::Gain(f) => (f.get)(&spec.gains),
+            Bind::Geometric(f) => (f.get)(&spec.geometric),
+            Bind::Options(f) => (f.get)(&spec.options),
+            Bind::YawD => spec.yaw_d,
+            Bind::Law => spec.kind.value() as f64,
+            Bind::Derivatives => spec.options.derivatives.value() as f64,
+            Bind::CableFeedforward => spec.options.cable_feedforward.value() as f64,
+        }
+    }
+
+    /// Write `v` into `spec`; an enumeration value that is no item is refused (the message
+    /// lists the items).
+    pub fn write(&self, spec: &mut LawSpec, v: f64) -> Result<(), String> {
+        let e = v as i64;
+        match self {
+            Bind::Model(f) => (f.set)(&mut spec.model, v),
+            Bind::Gain(f) => (f.set)(&mut spec.gains, v),
+            Bind::Geometric(f) => (f.set)(&mut spec.geometric, v),
+            Bind::Options(f) => (f.set)(&mut spec.options, v),
+            Bind::YawD => spec.yaw_d = v,
+            Bind::Law => spec.kind = LawKind::try_from(e)?,
+            Bind::Derivatives => spec.options.derivatives = DerivativeModel::try_from(e)?,
+            Bind::CableFeedforward => {
+                spec.options.cable_feedforward = CableFeedforward::try_from(e)?
+            }
+        }
+        Ok(())
+    }
+}
+
 /// One variable.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone)]
 pub struct Variable {
     pub name: String,
     pub kind: Kind,
+    /// The `<Enumeration>` type (an index into [`Variables::types`]), for enumerations.
+    pub enumeration: Option<usize>,
     pub causality: Causality,
     pub variability: Variability,
     /// Unit name from [`UNITS`] ("" for none).
     pub unit: &'static str,
     pub start: f64,
-    /// Declared in the XML and enforced on set.
-    pub min: Option<f64>,
-    pub max: Option<f64>,
-    /// `min` itself is not allowed (masses, lengths, periods must be > min).
-    pub exclusive_min: bool,
+    /// Declared in the XML (finite ends) and enforced on set.
+    pub bound: Bound,
     pub description: String,
+    /// For the law's parameters: where the value goes in the [`LawSpec`].
+    pub bind: Option<Bind>,
 }
 
 /// Units and their SI base-unit exponents `(kg, m, s, rad)`.
@@ -71,7 +160,33 @@ pub const UNITS: &[(&str, [i32; 4])] = &[
     ("rad/s2", [0, 0, -2, 1]),
 ];
 
-/// Value references of every variable the model reads or writes.
+/// Where the law's reference comes from (`reference.source`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ReferenceSource {
+    Builtin,
+    Inputs,
+}
+
+impl Choice for ReferenceSource {
+    const WHAT: &'static str = "reference source";
+    const ALL: &'static [Self] = &[ReferenceSource::Builtin, ReferenceSource::Inputs];
+    fn name(self) -> &'static str {
+        match self {
+            ReferenceSource::Builtin => "builtin",
+            ReferenceSource::Inputs => "inputs",
+        }
+    }
+    fn help(self) -> &'static str {
+        match self {
+            ReferenceSource::Builtin => "the built-in trajectory (trajectory.*)",
+            ReferenceSource::Inputs => "the reference.* inputs",
+        }
+    }
+}
+controller::choice_conversions!(ReferenceSource);
+
+/// Value references of the variables the model reads or writes by name (the law's parameters
+/// go through their [`Bind`]ings instead).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Index {
     // inputs: the measurement
@@ -80,7 +195,7 @@ pub struct Index {
     pub quad_position: [usize; 3],
     pub quad_velocity: [usize; 3],
     pub attitude: [usize; 4],
-    /// `reference[k]`: `p_d^(k)` for k = 0..=5 (used when `reference.source` = 1).
+    /// `reference[k]`: `p_d^(k)` for k = 0..=5 (used when `reference.source` = inputs).
     pub reference: [[usize; 3]; 6],
     // outputs
     pub thrust: usize,
@@ -93,72 +208,47 @@ pub struct Index {
     pub t_x: usize,
     pub max_feasibility_p: usize,
     pub samples: usize,
-    // parameters
-    pub m_q: usize,
-    pub m_l: usize,
-    pub ell: usize,
-    pub g: usize,
-    /// k_p, k_2, k_n, k_omega, k_psi, k_omega_q, k_l, k_c
-    pub gains: [usize; 10],
-    pub yaw_d: usize,
+    // the FMU's own parameters
     pub control_period: usize,
     pub reference_source: usize,
     pub trajectory_kind: usize,
     pub trajectory_speed: usize,
     pub trajectory_offset: [usize; 3],
     pub trajectory_velocity: [usize; 3],
-    pub option_derivatives: usize,
-    pub option_cable_feedforward: usize,
-    pub option_numdiff_cutoff: usize,
-    /// 0: the UDE law; 1: the geometric baseline.
-    pub law: usize,
-    /// k_x, k_v, k_q, k_omega, k_r of the geometric baseline
-    pub geometric_gains: [usize; 5],
 }
 
-/// The table and its index.
-#[derive(Clone, Debug)]
+/// The table, its enumeration types and its index.
+#[derive(Clone)]
 pub struct Variables {
     pub list: Vec<Variable>,
+    pub types: Vec<EnumType>,
     pub index: Index,
+}
+
+impl std::fmt::Debug for Variables {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Variables({} variables)", self.list.len())
+    }
+}
+
+impl Variables {
+    /// The value reference of the variable called `name`.
+    pub fn vr(&self, name: &str) -> Option<usize> {
+        self.list.iter().position(|v| v.name == name)
+    }
 }
 
 struct Builder {
     list: Vec<Variable>,
+    types: Vec<EnumType>,
 }
 
-/// `(min, max, min excluded)`.
-type Range = (Option<f64>, Option<f64>, bool);
-const ANY: Range = (None, None, false);
-const POSITIVE: Range = (Some(0.0), None, true);
-
 impl Builder {
-    #[allow(clippy::too_many_arguments)]
-    fn push(
-        &mut self,
-        name: String,
-        kind: Kind,
-        causality: Causality,
-        variability: Variability,
-        unit: &'static str,
-        start: f64,
-        range: Range,
-        description: String,
-    ) -> usize {
-        self.list.push(Variable {
-            name,
-            kind,
-            causality,
-            variability,
-            unit,
-            start,
-            min: range.0,
-            max: range.1,
-            exclusive_min: range.2,
-            description,
-        });
+    fn push(&mut self, v: Variable) -> usize {
+        self.list.push(v);
         self.list.len() - 1
     }
+    #[allow(clippy::too_many_arguments)]
     fn real(
         &mut self,
         name: &str,
@@ -166,50 +256,21 @@ impl Builder {
         v: Variability,
         unit: &'static str,
         start: f64,
-        range: Range,
+        bound: Bound,
         desc: &str,
     ) -> usize {
-        self.push(
-            name.into(),
-            Kind::Real,
-            c,
-            v,
+        self.push(Variable {
+            name: name.into(),
+            kind: Kind::Real,
+            enumeration: None,
+            causality: c,
+            variability: v,
             unit,
             start,
-            range,
-            desc.into(),
-        )
-    }
-    fn non_negative(
-        &mut self,
-        name: &str,
-        v: Variability,
-        unit: &'static str,
-        start: f64,
-        desc: &str,
-    ) -> usize {
-        self.push(
-            name.into(),
-            Kind::Real,
-            Causality::Parameter,
-            v,
-            unit,
-            start,
-            (Some(0.0), None, false),
-            desc.into(),
-        )
-    }
-    fn choice(&mut self, name: &str, max: i32, start: i32, desc: &str) -> usize {
-        self.push(
-            name.into(),
-            Kind::Integer,
-            Causality::Parameter,
-            Variability::Fixed,
-            "",
-            start as f64,
-            (Some(0.0), Some(max as f64), false),
-            desc.into(),
-        )
+            bound,
+            description: desc.into(),
+            bind: None,
+        })
     }
     fn vec<const D: usize>(
         &mut self,
@@ -227,26 +288,85 @@ impl Builder {
                 v,
                 unit,
                 start[i],
-                ANY,
+                Bound::FINITE,
                 &format!("{desc}, component {}", i + 1),
             )
         })
     }
+    /// A parameter of the law from a [`Field`] of one of its parameter structs.
+    fn field<T: Default>(
+        &mut self,
+        prefix: &str,
+        f: &'static Field<T>,
+        v: Variability,
+        bind: Bind,
+    ) -> usize {
+        let i = self.real(
+            &format!("{prefix}.{}", f.name),
+            Causality::Parameter,
+            v,
+            f.unit,
+            f.default_value(),
+            f.bound,
+            f.doc,
+        );
+        self.list[i].bind = Some(bind);
+        i
+    }
+    /// A Fixed enumeration parameter of type `T`, starting at `start`.
+    fn choice<T: Choice>(
+        &mut self,
+        name: &str,
+        type_name: &'static str,
+        start: T,
+        desc: &str,
+        bind: Option<Bind>,
+    ) -> usize {
+        let t = match self.types.iter().position(|t| t.name == type_name) {
+            Some(t) => t,
+            None => {
+                self.types.push(enum_type::<T>(type_name));
+                self.types.len() - 1
+            }
+        };
+        self.push(Variable {
+            name: name.into(),
+            kind: Kind::Integer,
+            enumeration: Some(t),
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            unit: "",
+            start: start.value() as f64,
+            bound: Bound::non_negative((T::ALL.len() - 1) as f64),
+            description: format!("{desc}: {}", T::listing()),
+            bind,
+        })
+    }
+}
+
+/// The table, built on first use and shared by every instance of the process.
+pub fn variables() -> &'static Variables {
+    static VARIABLES: OnceLock<Variables> = OnceLock::new();
+    VARIABLES.get_or_init(build)
 }
 
 /// Build the table. The order here is the value-reference order.
-pub fn variables() -> Variables {
+fn build() -> Variables {
     use Causality::*;
     use Variability::*;
-    let mut b = Builder { list: Vec::new() };
+    let mut b = Builder {
+        list: Vec::new(),
+        types: Vec::new(),
+    };
     let frame = "inertial frame, e3 down";
+    let spec = LawSpec::default();
     // Inputs: the measurement (motion capture).
     let load_position = b.vec(
         "load.position",
         Input,
         Continuous,
         "m",
-        [0.0, 0.0, 0.0],
+        [0.0; 3],
         &format!("Load position p_L, {frame}"),
     );
     let load_velocity = b.vec(
@@ -262,7 +382,7 @@ pub fn variables() -> Variables {
         Input,
         Continuous,
         "m",
-        [0.0, 0.0, -0.6],
+        [0.0, 0.0, -spec.model.ell],
         &format!("Quadrotor position p_Q (centre of mass), {frame}"),
     );
     let quad_velocity = b.vec(
@@ -291,7 +411,7 @@ pub fn variables() -> Variables {
     ];
     let units = ["m", "m/s", "m/s2", "m/s3", "m/s4", "m/s5"];
     let reference = std::array::from_fn(|k| {
-        b.vec(names[k], Input, Continuous, units[k], [0.0; 3], &format!("External load reference: time derivative {k} of p_d (used when reference.source = 1), {frame}"))
+        b.vec(names[k], Input, Continuous, units[k], [0.0; 3], &format!("External load reference: time derivative {k} of p_d (used when reference.source = inputs), {frame}"))
     });
     // Outputs: the command (21) and diagnostics.
     let thrust = b.real(
@@ -300,7 +420,7 @@ pub fn variables() -> Variables {
         Discrete,
         "N",
         0.0,
-        ANY,
+        Bound::FINITE,
         "Collective thrust T along -R e3, eq (6)",
     );
     let body_rates = b.vec(
@@ -325,7 +445,7 @@ pub fn variables() -> Variables {
         Discrete,
         "m",
         0.0,
-        ANY,
+        Bound::FINITE,
         "Load position error norm |e_p|",
     );
     let delta_l_hat = b.vec(
@@ -358,116 +478,70 @@ pub fn variables() -> Variables {
         Discrete,
         "N",
         0.0,
-        ANY,
+        Bound::FINITE,
         "Desired cable tension T_x = n'F_xd, eq (10)",
     );
-    let max_feasibility_p = b.real("diagnostics.max_feasibility_p", Output, Discrete, "", 0.0, ANY, "Largest P(t) of Definition 1 over the reference so far (believed parameters; must stay < 1)");
-    let samples = b.push(
-        "diagnostics.samples".into(),
-        Kind::Integer,
-        Output,
-        Discrete,
-        "",
-        0.0,
-        (None, None, false),
-        "Control updates performed".into(),
-    );
-    // Parameters.
-    let m_q = b.real(
-        "model.m_q",
-        Parameter,
-        Fixed,
-        "kg",
-        0.21,
-        POSITIVE,
-        "Quadrotor mass the controller believes",
-    );
-    let m_l = b.real(
-        "model.m_l",
-        Parameter,
-        Fixed,
-        "kg",
-        0.05,
-        POSITIVE,
-        "Load mass the controller believes",
-    );
-    let ell = b.real(
-        "model.ell",
-        Parameter,
-        Fixed,
-        "m",
-        0.6,
-        POSITIVE,
-        "Cable length the controller believes",
-    );
-    let g = b.real(
-        "model.g",
-        Parameter,
-        Fixed,
-        "m/s2",
-        9.81,
-        POSITIVE,
-        "Gravitational acceleration (along +e3, down)",
-    );
-    let gain_names = [
-        ("gains.k_p", 1.0, "Position gain k_p in e = k_p e_p + e_v"),
-        ("gains.k_2", 1.0, "Coupling error gain k_2, eq (13)"),
-        ("gains.k_n", 2.0, "Cable direction gain k_n"),
-        ("gains.k_omega", 2.0, "Cable rate gain k_omega"),
-        ("gains.k_psi", 2.0, "Yaw gain k_psi, eq (21)"),
-        (
-            "gains.k_omega_q",
-            4.0,
-            "Thrust direction gain k_omegaQ, eq (21)",
-        ),
-        ("gains.k_l", 10.0, "Load UDE bandwidth k_L (0 turns it off)"),
-        (
-            "gains.k_c",
-            10.0,
-            "Cable UDE bandwidth k_C (0 turns it off)",
-        ),
-        (
-            "gains.k_x",
-            controller::Gains::default().k_x,
-            "Bandwidth k_X of the filter for the disturbance-aware model's load constant c_L (design.md 9)",
-        ),
-        (
-            "gains.k_y",
-            controller::Gains::default().k_y,
-            "Bandwidth k_Y of the filter for the disturbance-aware model's cable constant c_C (design.md 9)",
-        ),
-    ];
-    let gains = gain_names.map(|(n, start, d)| b.non_negative(n, Tunable, "1/s", start, d));
+    let max_feasibility_p = b.real("diagnostics.max_feasibility_p", Output, Discrete, "", 0.0, Bound::FINITE, "Largest P(t) of Definition 1 over the reference so far (believed parameters; must stay < 1)");
+    let samples = b.push(Variable {
+        name: "diagnostics.samples".into(),
+        kind: Kind::Integer,
+        enumeration: None,
+        causality: Output,
+        variability: Discrete,
+        unit: "",
+        start: 0.0,
+        bound: Bound::FINITE,
+        description: "Control updates performed".into(),
+        bind: None,
+    });
+    // Parameters of the law: the parameter structs' field tables.
+    for f in &ModelParams::FIELDS {
+        let desc_model = b.field("model", f, Fixed, Bind::Model(f));
+        b.list[desc_model].description = format!("{} the controller believes", f.doc);
+    }
+    for f in &Gains::FIELDS {
+        b.field("gains", f, Tunable, Bind::Gain(f));
+    }
     let yaw_d = b.real(
         "reference.yaw",
         Parameter,
         Tunable,
         "rad",
-        0.0,
-        ANY,
+        spec.yaw_d,
+        Bound::FINITE,
         "Desired yaw psi_d",
     );
+    b.list[yaw_d].bind = Some(Bind::YawD);
     let control_period = b.real(
         "control.period",
         Parameter,
         Fixed,
         "s",
         0.001,
-        POSITIVE,
+        Bound::positive(1e3),
         "Control period: the law is sampled on the grid startTime + k*period inside each doStep",
     );
     let reference_source = b.choice(
         "reference.source",
-        1,
-        0,
-        "0: the built-in trajectory (trajectory.*); 1: the reference.* inputs",
+        "ReferenceSource",
+        ReferenceSource::Builtin,
+        "Where the load reference comes from",
+        None,
     );
-    let trajectory_kind = b.choice("trajectory.kind", 3, 2, "Built-in trajectory: 0 hover at offset; 1 line offset + velocity*t; 2 spherical Lissajous (26) + offset; 3 the Sec. VII-B4 curve + offset");
-    let trajectory_speed = b.non_negative(
+    let trajectory_kind = b.choice(
+        "trajectory.kind",
+        "TrajectoryKind",
+        TrajectoryKind::Lissajous,
+        "Built-in trajectory",
+        None,
+    );
+    let trajectory_speed = b.real(
         "trajectory.speed",
+        Parameter,
         Fixed,
         "m/s",
         0.5,
+        Bound::non_negative(f64::INFINITY),
         "Speed v_d along the Lissajous or Sec. VII-B4 curve",
     );
     let trajectory_offset = b.vec(
@@ -486,63 +560,33 @@ pub fn variables() -> Variables {
         [0.0, 1.0, 0.0],
         &format!("Line velocity, {frame}"),
     );
-    let option_derivatives = b.choice("options.derivatives", 3, 0, "0: exact derivatives along the disturbance-aware closed-loop model (design.md 9, filters gains.k_x, gains.k_y); 1: the paper's nominal definition (unstable, for comparison); 2: backward differences low-passed at options.numdiff_cutoff (the ude-numdiff baseline); 3: exact derivatives along the disturbance-free closed-loop model (design.md 8)");
-    let option_numdiff_cutoff = b.real(
-        "options.numdiff_cutoff",
-        Parameter,
-        Fixed,
-        "Hz",
-        controller::LawOptions::default().numdiff_cutoff_hz,
-        POSITIVE,
-        "Cut-off of the first-order low-pass on each numerical derivative (options.derivatives = 2)",
+    b.choice(
+        "options.derivatives",
+        "DerivativeModel",
+        spec.options.derivatives,
+        "Along which model the ude law differentiates its signals",
+        Some(Bind::Derivatives),
     );
-    let option_cable_feedforward = b.choice(
+    for f in &LawOptions::FIELDS {
+        b.field("options", f, Fixed, Bind::Options(f));
+    }
+    b.choice(
         "options.cable_feedforward",
-        1,
-        0,
-        "Coefficient of n_d in W: 0: 1 as (17) implies; 1: k_n as (20) prints",
+        "CableFeedforward",
+        spec.options.cable_feedforward,
+        "Coefficient of n_d in W",
+        Some(Bind::CableFeedforward),
     );
-    let law = b.choice(
+    b.choice(
         "controller.law",
-        1,
-        0,
-        "0: the UDE law (gains.*, options.*); 1: the geometric baseline of Sreenath, Lee and Kumar, CDC 2013 (geometric.*)",
+        "LawKind",
+        spec.kind,
+        "The control law",
+        Some(Bind::Law),
     );
-    let g0 = controller::GeometricGains::default();
-    let geometric_names = [
-        (
-            "geometric.k_x",
-            "N/m",
-            g0.k_x,
-            "Geometric baseline: load position gain k_x",
-        ),
-        (
-            "geometric.k_v",
-            "N.s/m",
-            g0.k_v,
-            "Geometric baseline: load velocity gain k_v",
-        ),
-        (
-            "geometric.k_q",
-            "N",
-            g0.k_q,
-            "Geometric baseline: cable direction gain k_q",
-        ),
-        (
-            "geometric.k_omega",
-            "N.s",
-            g0.k_omega,
-            "Geometric baseline: cable rate gain k_omega",
-        ),
-        (
-            "geometric.k_r",
-            "1/s",
-            g0.k_r,
-            "Geometric baseline: attitude gain k_R of the body-rate command",
-        ),
-    ];
-    let geometric_gains =
-        geometric_names.map(|(n, unit, start, d)| b.non_negative(n, Tunable, unit, start, d));
+    for f in &GeometricGains::FIELDS {
+        b.field("geometric", f, Tunable, Bind::Geometric(f));
+    }
     let index = Index {
         load_position,
         load_velocity,
@@ -560,47 +604,29 @@ pub fn variables() -> Variables {
         t_x,
         max_feasibility_p,
         samples,
-        m_q,
-        m_l,
-        ell,
-        g,
-        gains,
-        yaw_d,
         control_period,
         reference_source,
         trajectory_kind,
         trajectory_speed,
         trajectory_offset,
         trajectory_velocity,
-        option_derivatives,
-        option_cable_feedforward,
-        option_numdiff_cutoff,
-        law,
-        geometric_gains,
     };
     Variables {
         list: b.list,
+        types: b.types,
         index,
     }
 }
 
 impl Variable {
-    /// Whether `v` is an acceptable value, or why not.
-    pub fn check(&self, v: f64) -> Result<(), String> {
+    /// Whether `v` is an acceptable value, or why not (naming the variable).
+    pub fn check(&self, v: f64, types: &[EnumType]) -> Result<(), String> {
+        if let Some(t) = self.enumeration {
+            return (types[t].decode)(v as i64).map_err(|e| format!("{} = {e}", self.name));
+        }
         if !v.is_finite() {
             return Err(format!("{} = {v} is not finite", self.name));
         }
-        if let Some(min) = self.min {
-            if v < min || (self.exclusive_min && v == min) {
-                let op = if self.exclusive_min { ">" } else { ">=" };
-                return Err(format!("{} = {v} must be {op} {min}", self.name));
-            }
-        }
-        if let Some(max) = self.max {
-            if v > max {
-                return Err(format!("{} = {v} must be <= {max}", self.name));
-            }
-        }
-        Ok(())
+        self.bound.check(&self.name, self.unit, v)
     }
 }

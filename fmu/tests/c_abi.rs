@@ -2,7 +2,8 @@
 //! `make test` builds it first; so does `cargo build --release -p qsls-fmu`.
 
 use controller::{
-    Controller, GeometricController, GeometricParams, ModelParams, UdeController, UdeParams,
+    Choice, Controller, DerivativeModel, GeometricController, GeometricParams, LawKind,
+    ModelParams, UdeController, UdeParams,
 };
 use qsls::disturbance::{DisturbanceConfig, Disturbances};
 use qsls::plant::Plant;
@@ -50,6 +51,18 @@ fn lib() -> FmiLibrary {
 
 fn ix() -> Index {
     variables().index
+}
+
+/// The value reference of the variable `name`.
+fn vr(name: &str) -> usize {
+    variables()
+        .vr(name)
+        .unwrap_or_else(|| panic!("no variable {name}"))
+}
+
+/// The enumeration value of a choice, as the FMU's Integer.
+fn item<T: Choice>(c: T) -> i32 {
+    c.value() as i32
 }
 
 fn u(v: &[usize]) -> Vec<u32> {
@@ -150,7 +163,7 @@ fn closed_loop_through_the_c_abi_is_bit_identical_to_the_in_process_controller()
 #[test]
 fn geometric_law_through_the_c_abi_is_bit_identical_to_the_in_process_controller() {
     closed_loop_matches_in_process(
-        &[(ix().law, 1)],
+        &[(vr("controller.law"), item(LawKind::Geometric))],
         &mut GeometricController::new(GeometricParams::default()),
         0.05,
     );
@@ -166,13 +179,24 @@ fn ude_with(derivatives: controller::DerivativeModel) -> UdeController {
 #[test]
 fn numerical_derivatives_through_the_c_abi_are_bit_identical_to_the_in_process_controller() {
     let mut ctl = ude_with(controller::DerivativeModel::Numerical);
-    closed_loop_matches_in_process(&[(ix().option_derivatives, 2)], &mut ctl, 0.05);
+    closed_loop_matches_in_process(
+        &[(vr("options.derivatives"), item(DerivativeModel::Numerical))],
+        &mut ctl,
+        0.05,
+    );
 }
 
 #[test]
 fn disturbance_free_derivatives_through_the_c_abi_are_bit_identical_to_the_in_process_controller() {
     let mut ctl = ude_with(controller::DerivativeModel::DisturbanceFree);
-    closed_loop_matches_in_process(&[(ix().option_derivatives, 3)], &mut ctl, 0.05);
+    closed_loop_matches_in_process(
+        &[(
+            vr("options.derivatives"),
+            item(DerivativeModel::DisturbanceFree),
+        )],
+        &mut ctl,
+        0.05,
+    );
 }
 
 #[test]
@@ -180,7 +204,10 @@ fn paper_derivatives_through_the_c_abi_are_bit_identical_to_the_in_process_contr
     // the paper's printed definition diverges (after about 3 s): compare the first 2 s
     let mut ctl = ude_with(controller::DerivativeModel::PaperNominal);
     closed_loop_matches_in_process_with(
-        &[(ix().option_derivatives, 1)],
+        &[(
+            vr("options.derivatives"),
+            item(DerivativeModel::PaperNominal),
+        )],
         &mut ctl,
         true,
         None,
@@ -205,7 +232,7 @@ fn closed_loop_matches_in_process_with(
     steps: usize,
 ) {
     let lib = lib();
-    let inst = HostInstance::new(&lib, "a", &guid(), false).unwrap();
+    let inst = HostInstance::new(&lib, "a", guid(), false).unwrap();
     let config = DisturbanceConfig {
         seed: 1,
         brownian,
@@ -215,7 +242,7 @@ fn closed_loop_matches_in_process_with(
     rig.dist = Disturbances::new(&config);
     rig.start_with(&inst, integers);
     // In process: the same controller type, the same plant and disturbances.
-    let traj = qsls::scenario::TrajectoryConfig::Lissajous {
+    let traj = controller::TrajectorySpec::Lissajous {
         v_d: 0.5,
         offset: [0.0; 3],
     }
@@ -268,7 +295,7 @@ fn expect_error(inst: &HostInstance, status: c_int, want: c_int, needle: &str) {
 }
 
 fn running(lib: &FmiLibrary) -> (HostInstance<'_>, Rig) {
-    let inst = HostInstance::new(lib, "bad", &guid(), false).unwrap();
+    let inst = HostInstance::new(lib, "bad", guid(), false).unwrap();
     let rig = Rig::new(3);
     rig.start(&inst);
     (inst, rig)
@@ -290,23 +317,30 @@ fn non_finite_input_is_refused_with_error_and_reset_recovers() {
 }
 
 #[test]
-fn non_positive_mass_and_cable_length_are_refused() {
+fn non_positive_and_absurd_masses_and_cable_lengths_are_refused_with_their_range() {
     let lib = lib();
     for (vr, name) in [
-        (ix().m_l, "model.m_l"),
-        (ix().m_q, "model.m_q"),
-        (ix().ell, "model.ell"),
+        (vr("model.m_l"), "model.m_l"),
+        (vr("model.m_q"), "model.m_q"),
+        (vr("model.ell"), "model.ell"),
     ] {
-        let inst = HostInstance::new(&lib, "m", &guid(), false).unwrap();
+        let inst = HostInstance::new(&lib, "m", guid(), false).unwrap();
         unsafe { (lib.enter_initialization_mode)(inst.c) };
         expect_error(
             &inst,
             inst.set_real(&[vr as u32], &[0.0]),
             ERROR,
-            &format!("{name} = 0 must be > 0"),
+            &format!("{name} = 0 is outside its admissible range (0, "),
         );
-        let inst = HostInstance::new(&lib, "m", &guid(), false).unwrap();
+        let inst = HostInstance::new(&lib, "m", guid(), false).unwrap();
         expect_error(&inst, inst.set_real(&[vr as u32], &[-1.0]), ERROR, name);
+        let inst = HostInstance::new(&lib, "m", guid(), false).unwrap();
+        expect_error(
+            &inst,
+            inst.set_real(&[vr as u32], &[1e9]),
+            ERROR,
+            &format!("{name} = 1000000000 is outside its admissible range"),
+        );
     }
 }
 
@@ -346,7 +380,7 @@ fn wrong_guid_and_null_callbacks_give_no_instance() {
     };
     assert!(c.is_null());
     // Model Exchange is refused too
-    let inst = HostInstance::new(&lib, "x", &guid(), false).unwrap();
+    let inst = HostInstance::new(&lib, "x", guid(), false).unwrap();
     let cb = inst._callbacks_ptr();
     let c = unsafe { (lib.instantiate)(name.as_ptr(), 0, g.as_ptr(), std::ptr::null(), cb, 0, 0) };
     assert!(c.is_null());
@@ -378,10 +412,15 @@ fn unknown_value_references_null_arrays_and_outputs_are_refused() {
         ERROR,
         "is an output",
     );
-    let inst = HostInstance::new(&lib, "k", &guid(), false).unwrap();
+    let inst = HostInstance::new(&lib, "k", guid(), false).unwrap();
     let v: c_int = 7;
     let s = unsafe { (lib.set_integer)(inst.c, &(ix().trajectory_kind as u32), 1, &v) };
-    expect_error(&inst, s, ERROR, "trajectory.kind = 7 must be <= 3");
+    expect_error(
+        &inst,
+        s,
+        ERROR,
+        "trajectory.kind = 7 is not a trajectory kind (0 hover, 1 line, 2 lissajous, 3 figure-eight)",
+    );
     let s = unsafe { (lib.get_real)(std::ptr::null_mut(), [0u32].as_ptr(), 1, out.as_mut_ptr()) };
     assert_eq!(s, ERROR, "a NULL instance is refused");
 }
@@ -392,14 +431,14 @@ fn fixed_parameters_cannot_change_after_initialisation_but_tunable_gains_can() {
     let (inst, mut rig) = running(&lib);
     rig.step(&inst);
     assert_eq!(
-        inst.set_real(&[ix().gains[6] as u32], &[5.0]),
+        inst.set_real(&[vr("gains.k_l") as u32], &[5.0]),
         OK,
         "k_l is tunable"
     );
     rig.step(&inst);
     expect_error(
         &inst,
-        inst.set_real(&[ix().m_l as u32], &[0.03]),
+        inst.set_real(&[vr("model.m_l") as u32], &[0.03]),
         ERROR,
         "fixed parameter",
     );
@@ -408,7 +447,7 @@ fn fixed_parameters_cannot_change_after_initialisation_but_tunable_gains_can() {
 #[test]
 fn calls_out_of_order_are_refused_and_leave_the_instance_usable() {
     let lib = lib();
-    let inst = HostInstance::new(&lib, "o", &guid(), false).unwrap();
+    let inst = HostInstance::new(&lib, "o", guid(), false).unwrap();
     expect_error(&inst, inst.do_step(0.0, H), ERROR, "illegal call sequence");
     let s = unsafe { (lib.exit_initialization_mode)(inst.c) };
     expect_error(
@@ -499,7 +538,7 @@ fn a_state_of_an_older_format_version_is_refused_with_its_version() {
 }
 
 fn run_alone(lib: &FmiLibrary, seed: u64, steps: usize) -> Vec<[f64; 4]> {
-    let inst = HostInstance::new(lib, "alone", &guid(), false).unwrap();
+    let inst = HostInstance::new(lib, "alone", guid(), false).unwrap();
     let mut rig = Rig::new(seed);
     rig.start(&inst);
     (0..steps).map(|_| rig.step(&inst)).collect()
@@ -512,8 +551,8 @@ fn interleaved_and_threaded_instances_are_independent() {
     let (ref_a, ref_b) = (run_alone(&lib, 11, steps), run_alone(&lib, 12, steps));
     // interleaved in one thread
     let (ia, ib) = (
-        HostInstance::new(&lib, "a", &guid(), false).unwrap(),
-        HostInstance::new(&lib, "b", &guid(), false).unwrap(),
+        HostInstance::new(&lib, "a", guid(), false).unwrap(),
+        HostInstance::new(&lib, "b", guid(), false).unwrap(),
     );
     let (mut ra, mut rb) = (Rig::new(11), Rig::new(12));
     ra.start(&ia);
@@ -546,14 +585,17 @@ fn state_get_set_and_serialize_round_trips_continue_bit_identically() {
 
 #[test]
 fn state_round_trips_carry_the_numerical_differentiator_and_the_geometric_law() {
-    state_round_trips(&[(ix().option_derivatives, 2)]);
-    state_round_trips(&[(ix().option_derivatives, 3)]);
-    state_round_trips(&[(ix().law, 1)]);
+    state_round_trips(&[(vr("options.derivatives"), item(DerivativeModel::Numerical))]);
+    state_round_trips(&[(
+        vr("options.derivatives"),
+        item(DerivativeModel::DisturbanceFree),
+    )]);
+    state_round_trips(&[(vr("controller.law"), item(LawKind::Geometric))]);
 }
 
 fn state_round_trips(integers: &[(usize, i32)]) {
     let lib = lib();
-    let inst = HostInstance::new(&lib, "s", &guid(), false).unwrap();
+    let inst = HostInstance::new(&lib, "s", guid(), false).unwrap();
     let mut rig = Rig::new(5);
     rig.start_with(&inst, integers);
     for _ in 0..1500 {
@@ -586,7 +628,7 @@ fn state_round_trips(integers: &[(usize, i32)]) {
     let second: Vec<_> = (0..1000).map(|_| r2.step(&inst)).collect();
     assert_eq!(first, second, "set FMU state");
     // restore from bytes into another instance
-    let other = HostInstance::new(&lib, "t", &guid(), false).unwrap();
+    let other = HostInstance::new(&lib, "t", guid(), false).unwrap();
     unsafe {
         assert_eq!(
             (lib.deserialize)(other.c, bytes.as_ptr(), size, &mut restored),
@@ -606,11 +648,11 @@ fn state_round_trips(integers: &[(usize, i32)]) {
 fn reset_and_rerun_equals_a_fresh_instance() {
     let lib = lib();
     let fresh = run_alone(&lib, 9, 1500);
-    let inst = HostInstance::new(&lib, "r", &guid(), false).unwrap();
+    let inst = HostInstance::new(&lib, "r", guid(), false).unwrap();
     let mut rig = Rig::new(4);
     rig.start(&inst);
     // change a tunable, run a while, then reset
-    assert_eq!(inst.set_real(&[ix().gains[0] as u32], &[3.0]), OK);
+    assert_eq!(inst.set_real(&[vr("gains.k_p") as u32], &[3.0]), OK);
     for _ in 0..700 {
         rig.step(&inst);
     }

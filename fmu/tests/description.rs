@@ -45,7 +45,7 @@ fn variable_table_is_consistent() {
             v.unit
         );
         assert!(
-            v.causality == Causality::Output || v.check(v.start).is_ok(),
+            v.causality == Causality::Output || v.check(v.start, &vars.types).is_ok(),
             "{}: start out of range",
             v.name
         );
@@ -54,5 +54,102 @@ fn variable_table_is_consistent() {
     assert_eq!(vars.list[ix.thrust].name, "command.thrust");
     assert_eq!(vars.list[ix.attitude[0]].name, "quad.attitude[1]");
     assert_eq!(vars.list[ix.reference[5][2]].name, "reference.crackle[3]");
-    assert_eq!(vars.list[ix.gains[7]].name, "gains.k_c");
+    assert_eq!(vars.list[vars.vr("gains.k_c").unwrap()].name, "gains.k_c");
+}
+
+/// `(name, start, min, max)` of every ScalarVariable of a modelDescription.xml.
+fn declared(xml: &str) -> Vec<(String, Option<String>, Option<String>, Option<String>)> {
+    let attr = |elem: &str, a: &str| {
+        let key = format!(" {a}=\"");
+        elem.find(&key).map(|i| {
+            let rest = &elem[i + key.len()..];
+            rest[..rest.find('"').unwrap()].to_string()
+        })
+    };
+    xml.split("<ScalarVariable ")
+        .skip(1)
+        .map(|chunk| {
+            let elem = &chunk[..chunk.find("</ScalarVariable>").unwrap()];
+            let head = &elem[..elem.find('>').unwrap()];
+            let name = attr(&format!(" {head}"), "name").unwrap();
+            let typed = &elem[elem.find('>').unwrap()..];
+            (
+                name,
+                attr(typed, "start"),
+                attr(typed, "min"),
+                attr(typed, "max"),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn every_start_value_and_range_in_the_xml_is_the_rust_default_and_validation() {
+    let spec = controller::LawSpec::default();
+    let vars = variables();
+    let xml = committed();
+    let decl = declared(&xml);
+    assert_eq!(decl.len(), vars.list.len());
+    let mut bound_count = 0;
+    for (v, (name, start, min, max)) in vars.list.iter().zip(&decl) {
+        assert_eq!(&v.name, name);
+        let Some(bind) = &v.bind else { continue };
+        bound_count += 1;
+        let rust_default = bind.read(&spec);
+        let xml_start: f64 = start
+            .as_ref()
+            .expect("parameters have a start")
+            .parse()
+            .unwrap();
+        assert_eq!(
+            xml_start, rust_default,
+            "{name}: XML start vs the Rust Default"
+        );
+        if v.enumeration.is_none() {
+            let parse = |x: &Option<String>| x.as_ref().map(|s| s.parse::<f64>().unwrap());
+            assert_eq!(
+                parse(min),
+                Some(v.bound.min).filter(|m| m.is_finite()),
+                "{name}: min"
+            );
+            assert_eq!(
+                parse(max),
+                Some(v.bound.max).filter(|m| m.is_finite()),
+                "{name}: max"
+            );
+        }
+    }
+    // model (4), gains (10), yaw, options (3), law, geometric (5)
+    assert_eq!(bound_count, 24);
+}
+
+#[test]
+fn enumerations_list_every_rust_choice_in_order() {
+    use controller::{Choice, DerivativeModel, LawKind, TrajectoryKind};
+    let xml = committed();
+    for (ty, names) in [
+        (
+            "LawKind",
+            LawKind::ALL.iter().map(|c| c.name()).collect::<Vec<_>>(),
+        ),
+        (
+            "DerivativeModel",
+            DerivativeModel::ALL.iter().map(|c| c.name()).collect(),
+        ),
+        (
+            "TrajectoryKind",
+            TrajectoryKind::ALL.iter().map(|c| c.name()).collect(),
+        ),
+    ] {
+        let at = xml.find(&format!("<SimpleType name=\"{ty}\">")).expect(ty);
+        let body = &xml[at..at + xml[at..].find("</SimpleType>").unwrap()];
+        for (value, name) in names.iter().enumerate() {
+            assert!(
+                body.contains(&format!("<Item name=\"{name}\" value=\"{value}\"")),
+                "{ty}: item {value} {name}"
+            );
+        }
+        assert_eq!(body.matches("<Item ").count(), names.len(), "{ty}");
+    }
+    assert!(xml.contains(r#"<Enumeration declaredType="LawKind" start="0"/>"#));
 }

@@ -150,9 +150,18 @@ class Brownian:
         self.d_q = self.d_q * self.decay + u_q * (1 - self.decay)
 
 
-def fly(fmu_path, tmp_path, seconds, disturbance_seed=None, law=0):
+def item(fmu_path, variable, name):
+    """The value of the item `name` of the enumeration variable `variable`, read from the
+    FMU's own modelDescription.xml (its <TypeDefinitions>)."""
+    md = read_model_description(fmu_path)
+    v = next(v for v in md.modelVariables if v.name == variable)
+    assert v.type == "Enumeration", f"{variable} is {v.type}"
+    return next(int(i.value) for i in v.declaredType.items if i.name == name)
+
+
+def fly(fmu_path, tmp_path, seconds, disturbance_seed=None, law="ude"):
     """The FMU (FMU2Slave) flying the numpy plant on the Lissajous at 0.5 m/s, at 1 kHz,
-    with `controller.law` = `law` (0 UDE, 1 geometric)."""
+    with `controller.law` = the item called `law`."""
     md, vr = vrs(fmu_path)
     unzipdir = extract(fmu_path, str(tmp_path / "unzipped"))
     fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier=md.coSimulation.modelIdentifier,
@@ -160,7 +169,7 @@ def fly(fmu_path, tmp_path, seconds, disturbance_seed=None, law=0):
     fmu.instantiate()
     fmu.setupExperiment(startTime=0.0)
     fmu.enterInitializationMode()
-    fmu.setInteger([vr["controller.law"]], [law])
+    fmu.setInteger([vr["controller.law"]], [item(fmu_path, "controller.law", law)])
     names = [f"{b}[{i}]" for b in ["load.position", "load.velocity", "quad.position", "quad.velocity"] for i in (1, 2, 3)]
     names += [f"quad.attitude[{i}]" for i in (1, 2, 3, 4)]
     in_vr = [vr[n] for n in names]
@@ -214,7 +223,7 @@ def test_fmpy_closed_loop_without_disturbance_converges_like_the_rust_run(fmu_pa
 
 
 def test_fmpy_geometric_law_without_disturbance_converges_like_the_rust_run(fmu_path, tmp_path):
-    errors, _ = fly(fmu_path, tmp_path, 60.0, law=1)
+    errors, _ = fly(fmu_path, tmp_path, 60.0, law="geometric")
     ours = window_mean(errors, 20.0, 60.0)
     rust = rust_run("sim-lissajous-nodist", tmp_path, 'controller.kind="geometric"')
     assert rust["controller"] == "geometric"
@@ -274,7 +283,7 @@ def test_bad_input_through_fmpy_returns_a_clear_status_and_the_host_lives(fmu_pa
     if case == "zero-mass":
         f.instantiate(callbacks=c.callbacks)
         f.enterInitializationMode()
-        c.expect(3, "model.m_l = 0 must be > 0", f.setReal, [vr["model.m_l"]], [0.0])
+        c.expect(3, "model.m_l = 0 is outside its admissible range (0, 1000] kg", f.setReal, [vr["model.m_l"]], [0.0])
     elif case == "out-of-order":
         f.instantiate(callbacks=c.callbacks)
         c.expect(3, "illegal call sequence", f.doStep, currentCommunicationPoint=0.0, communicationStepSize=1e-3)
