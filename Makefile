@@ -10,7 +10,7 @@ OUT ?= out
 
 FMU := target/fmu/QslsUdeController.fmu
 
-.PHONY: all build setup test demo bench clean fmu
+.PHONY: all build setup test test-without-mujoco demo bench clean fmu
 
 all: build
 
@@ -35,7 +35,15 @@ setup: $(VENV)/.installed $(MUJOCO_LIB)
 
 test: fmu
 	$(CARGO) test --workspace --release
+	$(MAKE) test-without-mujoco
 	$(PY) -m pytest -q tests/python
+
+# The rigid plant (the independent cross-check) and the MuJoCo-free part of mujoco_plant build
+# and pass with no MuJoCo library anywhere: the `mujoco` feature off, the link folder pointed at
+# nothing, no library path.
+test-without-mujoco:
+	env -u LD_LIBRARY_PATH MUJOCO_DYNAMIC_LINK_DIR=/nonexistent $(CARGO) test --release -p mujoco_plant --no-default-features
+	env -u LD_LIBRARY_PATH MUJOCO_DYNAMIC_LINK_DIR=/nonexistent $(CARGO) test --release -p qsls --no-default-features --test rigid_plant --test analytic_plant
 
 # The main job: the FMU, then the paper's simulation and experiment scenarios, checked against
 # the paper, cross-checked on two plants, compared with the baselines, plotted; prints the table,

@@ -14,7 +14,7 @@ use std::time::Duration;
 
 fn controller_update(c: &mut Criterion) {
     let traj = ConstantSpeed::new(Viviani, 0.5, Vector3::zeros());
-    let plant = PaperPlant::new(ModelParams::default(), &InitialState::default());
+    let plant = PaperPlant::new(ModelParams::default(), &InitialState::default(), H);
     let m = plant.measurement();
     let reference = traj.sample(1.0);
     let mut ctl = UdeController::new(UdeParams::default());
@@ -44,7 +44,7 @@ fn controller_update(c: &mut Criterion) {
 }
 
 fn plant_step(c: &mut Criterion) {
-    let mut plant = PaperPlant::new(ModelParams::default(), &InitialState::default());
+    let mut plant = PaperPlant::new(ModelParams::default(), &InitialState::default(), H);
     let cmd = controller::Command {
         thrust: 2.55,
         body_rates: Vector3::new(0.01, -0.02, 0.0),

@@ -7,7 +7,7 @@ use qsls::plant::analytic::{InitialState, PaperPlant};
 
 fn main() {
     let traj = ConstantSpeed::new(Viviani, 0.5, Vector3::zeros());
-    let plant = PaperPlant::new(ModelParams::default(), &InitialState::default());
+    let plant = PaperPlant::new(ModelParams::default(), &InitialState::default(), 1e-3);
     let m = plant.measurement();
     let reference = traj.sample(1.0);
     let mut ctl = UdeController::new(UdeParams::default());

@@ -142,7 +142,11 @@ impl ClosedLoop<'_> {
     pub fn run(self) -> RunOutput {
         let start = Instant::now();
         let cfg = self.config;
-        let substeps = (cfg.control_period_s / cfg.plant_dt_s).round().max(1.0) as usize;
+        // the one place that decides how many plant steps make a control period
+        let substeps = (cfg.control_period_s / self.plant.timestep())
+            .round()
+            .max(1.0) as usize;
+        let mut last_tension = f64::NAN;
         let n_steps = (cfg.duration_s / cfg.control_period_s).round() as usize;
         let mut samples = Vec::with_capacity(n_steps + 1);
         let mut diverged: Option<(f64, String)> = None;
@@ -210,13 +214,13 @@ impl ClosedLoop<'_> {
                     // the mean over the control step (an impulse inside it shows up)
                     sample.forces.load += forces.load / substeps as f64;
                     sample.forces.quad += forces.quad / substeps as f64;
-                    self.plant.step(&out.command, &forces, cfg.plant_dt_s);
-                    sample.tension = sample.tension.min(self.plant.tension());
+                    last_tension = self.plant.step(&out.command, &forces).tension;
+                    sample.tension = sample.tension.min(last_tension);
                 }
                 (sample.delta_l_external, sample.delta_c_external) =
                     external_lumped(&sample.forces, &sample_n, &self.true_model);
             } else {
-                sample.tension = self.plant.tension();
+                sample.tension = last_tension;
             }
             samples.push(sample);
         }

@@ -4,13 +4,12 @@
 use crate::disturbance::{DisturbanceConfig, Disturbances};
 use crate::plant::Plant;
 use crate::plant::analytic::{InitialState, PaperPlant};
-use crate::plant::mujoco::MujocoFlight;
 use crate::plant::rigid::RigidPlant;
 use crate::runner::{ClosedLoop, RunConfig, RunLabels, RunOutput};
 use crate::sensing::{SensingConfig, Sensor};
 use controller::math::exp_so3;
 use controller::{Choice, LawKind, LawSpec, ModelParams, TrajectorySpec};
-use mujoco_plant::{Airframe, MujocoPlant, RateLoopParams, RigidState, VehicleParams};
+use mujoco_plant::{Airframe, RateLoopParams, RigidState, VehicleParams};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
@@ -431,15 +430,26 @@ impl Scenario {
 
     pub fn build_plant(&self) -> Result<Box<dyn Plant>, String> {
         Ok(match self.plant.kind {
-            PlantKind::Analytic => {
-                Box::new(PaperPlant::new(self.plant.model, &self.initial.state()))
-            }
-            PlantKind::Mujoco => Box::new(MujocoFlight::new(MujocoPlant::new(
+            PlantKind::Analytic => Box::new(PaperPlant::new(
+                self.plant.model,
+                &self.initial.state(),
+                self.plant_dt_s,
+            )),
+            #[cfg(feature = "mujoco")]
+            PlantKind::Mujoco => Box::new(mujoco_plant::MujocoPlant::new(
                 self.plant.vehicle(),
                 self.plant.rate_loop,
                 self.plant_dt_s,
                 &self.rigid_initial_state(),
-            )?)),
+            )?),
+            #[cfg(not(feature = "mujoco"))]
+            PlantKind::Mujoco => {
+                return Err(
+                    "plant 'mujoco': this qsls was built without MuJoCo (cargo feature `mujoco`); \
+                     rebuild with the default features, or fly --plant rigid"
+                        .into(),
+                );
+            }
             PlantKind::Rigid => Box::new(RigidPlant::new(
                 self.plant.vehicle(),
                 self.plant.rate_loop,

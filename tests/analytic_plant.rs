@@ -27,7 +27,7 @@ fn swing_start(angle_rad: f64) -> InitialState {
 #[test]
 fn cable_length_and_attitude_do_not_drift_over_60_s_of_closed_loop_flight() {
     let params = ModelParams::default();
-    let mut plant = PaperPlant::new(params, &InitialState::default());
+    let mut plant = PaperPlant::new(params, &InitialState::default(), 1e-3);
     let mut ctl = UdeController::new(UdeParams::default());
     let traj = TrajectorySpec::Lissajous {
         v_d: 1.0,
@@ -44,7 +44,7 @@ fn cable_length_and_attitude_do_not_drift_over_60_s_of_closed_loop_flight() {
             .update(t, &m, &traj.sample(t))
             .expect("controller runs")
             .command;
-        plant.step(&cmd, &dist.forces(t, dt), dt);
+        plant.advance(&cmd, &dist.forces(t, dt), dt);
         let m: Measurement = plant.measurement();
         worst_len = worst_len.max(((m.quad_position - m.load_position).norm() - params.ell).abs());
         let r = m.attitude;
@@ -60,7 +60,7 @@ fn cable_length_and_attitude_do_not_drift_over_60_s_of_closed_loop_flight() {
 #[test]
 fn free_swing_under_constant_thrust_conserves_energy() {
     let params = ModelParams::default();
-    let mut plant = PaperPlant::new(params, &swing_start(25f64.to_radians()));
+    let mut plant = PaperPlant::new(params, &swing_start(25f64.to_radians()), 1e-3);
     let cmd = Command {
         thrust: 2.0,
         body_rates: Vector3::zeros(),
@@ -69,7 +69,7 @@ fn free_swing_under_constant_thrust_conserves_energy() {
     let e0 = invariant(&plant);
     let mut worst = 0.0_f64;
     for _ in 0..10_000 {
-        plant.step(&cmd, &ExternalForces::default(), 1e-3);
+        plant.advance(&cmd, &ExternalForces::default(), 1e-3);
         worst = worst.max((invariant(&plant) - e0).abs());
     }
     let swing_energy = params.m_l * params.g * params.ell * (1.0 - 25f64.to_radians().cos());
@@ -85,13 +85,13 @@ fn free_swing_under_constant_thrust_conserves_energy() {
 #[test]
 fn small_swing_period_matches_two_body_pendulum_theory() {
     let params = ModelParams::default();
-    let mut plant = PaperPlant::new(params, &swing_start(2f64.to_radians()));
+    let mut plant = PaperPlant::new(params, &swing_start(2f64.to_radians()), 1e-3);
     let cmd = hover_command(&params);
     let dt = 1e-4;
     let mut crossings = Vec::new();
     let mut prev = plant.measurement();
     for i in 1..=100_000 {
-        plant.step(&cmd, &ExternalForces::default(), dt);
+        plant.advance(&cmd, &ExternalForces::default(), dt);
         let m = plant.measurement();
         let (a, b) = (
             (prev.quad_position - prev.load_position).x,
@@ -135,8 +135,9 @@ fn static_hover_tension_is_the_load_weight() {
             load_position: Vector3::zeros(),
             ..Default::default()
         },
+        1e-3,
     );
-    plant.step(&hover_command(&params), &ExternalForces::default(), 1e-3);
+    plant.advance(&hover_command(&params), &ExternalForces::default(), 1e-3);
     assert!((plant.tension() - params.m_l * params.g).abs() < 1e-12);
     assert!((plant.measurement().quad_position + e3() * params.ell).norm() < 1e-12);
 }

@@ -1,14 +1,16 @@
 //! The MuJoCo plant against the rigid analytic plant (the same physics written independently)
 //! and against theory. Each test prints its agreement figures (`cargo test -- --nocapture`).
+//! The rigid plant's own tests, which need no MuJoCo, are in `rigid_plant.rs`.
+#![cfg(feature = "mujoco")]
 
 use controller::TrajectorySpec;
 use controller::math::e3;
 use controller::{Command, Controller, UdeController, UdeParams};
-use mujoco_plant::{MujocoPlant, RateLoopParams, RigidState, VehicleParams};
+use mujoco_plant::{MujocoPlant, RateLoopParams, RigidPhysics, RigidState, VehicleParams};
 use nalgebra::{Matrix3, Vector3};
 use qsls::disturbance::{DisturbanceConfig, Disturbances};
+use qsls::plant::ExternalForces;
 use qsls::plant::rigid::{Cable, RigidPlant};
-use qsls::plant::{ExternalForces, Plant};
 use qsls::scenario;
 
 const DT: f64 = 1e-3;
@@ -54,22 +56,14 @@ fn static_hover_tension_is_the_load_weight_in_both_plants() {
         &hanging(&v, Vector3::new(0.0, 0.0, -1.0), Vector3::zeros(), -e3()),
     );
     for _ in 0..1000 {
-        mj.step(&hover(&v), &Vector3::zeros(), &Vector3::zeros());
-        rg.physics_step(&hover(&v), &ExternalForces::default(), DT);
+        mj.step(&hover(&v), &ExternalForces::default());
+        rg.physics_step(&hover(&v), &ExternalForces::default());
     }
     let weight = v.model.m_l * v.model.g;
     let (t_mj, t_rg) = (mj.report().tension, rg.tension());
-    rg.step(&hover(&v), &ExternalForces::default(), DT);
-    eprintln!(
-        "static tension: MuJoCo {t_mj:.6} N, rigid {:.6} N, m_L g {weight:.6} N",
-        rg.tension()
-    );
+    eprintln!("static tension: MuJoCo {t_mj:.6} N, rigid {t_rg:.6} N, m_L g {weight:.6} N");
     assert!((t_mj / weight - 1.0).abs() < 5e-3, "MuJoCo {t_mj}");
-    assert!(
-        (rg.tension() / weight - 1.0).abs() < 5e-3,
-        "rigid {}",
-        rg.tension()
-    );
+    assert!((t_rg / weight - 1.0).abs() < 5e-3, "rigid {t_rg}");
 }
 
 /// Both bodies free under hover thrust: the relative coordinate is a pendulum in the field
@@ -83,8 +77,8 @@ fn small_swing_period_matches_theory_in_both_plants() {
     let mut crossings = [Vec::new(), Vec::new()];
     let mut prev = [mj.state(), rg.state];
     for i in 1..=8000 {
-        mj.step(&hover(&v), &Vector3::zeros(), &Vector3::zeros());
-        rg.physics_step(&hover(&v), &ExternalForces::default(), DT);
+        mj.step(&hover(&v), &ExternalForces::default());
+        rg.physics_step(&hover(&v), &ExternalForces::default());
         for (k, s) in [mj.state(), rg.state].into_iter().enumerate() {
             let (a, b) = ((prev[k].p_q - prev[k].p_l).x, (s.p_q - s.p_l).x);
             if a > 0.0 && b <= 0.0 {
@@ -169,7 +163,7 @@ fn replay(v: VehicleParams, label: &str) {
             .unwrap()
             .command;
         let f = dist.forces(t, DT);
-        mj.step(&cmd, &f.load, &f.quad);
+        mj.step(&cmd, &f);
         (cmd, f)
     };
     for k in 0..8000 {
@@ -179,7 +173,7 @@ fn replay(v: VehicleParams, label: &str) {
     let (mut worst_pos, mut worst_att, mut worst_tension) = (0.0_f64, 0.0_f64, 0.0_f64);
     for k in 8000..9000 {
         let (cmd, f) = step(&mut mj, k);
-        rg.physics_step(&cmd, &f, DT);
+        rg.physics_step(&cmd, &f);
         let (a, b) = (mj.state(), rg.state);
         worst_pos = worst_pos
             .max((a.p_l - b.p_l).norm())
@@ -214,8 +208,8 @@ fn thrown_load_goes_slack_and_re_tautens_at_the_same_time_in_both_plants() {
     let (mut mj, mut rg) = both(&v, &s);
     let (mut mj_slack, mut mj_taut) = (None, None);
     for k in 0..1500 {
-        mj.step(&hover(&v), &Vector3::zeros(), &Vector3::zeros());
-        rg.physics_step(&hover(&v), &ExternalForces::default(), DT);
+        mj.step(&hover(&v), &ExternalForces::default());
+        rg.physics_step(&hover(&v), &ExternalForces::default());
         let t = (k + 1) as f64 * DT;
         let slack = mj.report().slack;
         if slack && mj_slack.is_none() {
@@ -263,53 +257,7 @@ fn closed_loop_lissajous_agrees_between_mujoco_and_rigid() {
 }
 
 #[test]
-fn rigid_plant_accepts_the_plant_trait_step_size() {
-    let v = VehicleParams::default();
-    let mut rg = RigidPlant::new(
-        v,
-        RateLoopParams::default(),
-        DT,
-        &hanging(&v, Vector3::zeros(), Vector3::zeros(), -e3()),
-    )
-    .unwrap();
-    rg.step(&hover(&v), &ExternalForces::default(), 10.0 * DT);
-    assert!((rg.time() - 0.01).abs() < 1e-12);
-}
-
-#[test]
-fn hover_push_and_yaw_conventions_hold_in_the_rigid_plant_too() {
-    let v = VehicleParams::default();
-    let s = hanging(&v, Vector3::new(0.0, 0.0, -1.0), Vector3::zeros(), -e3());
-    let mut rg = RigidPlant::new(v, RateLoopParams::default(), DT, &s).unwrap();
-    for _ in 0..2000 {
-        rg.physics_step(&hover(&v), &ExternalForces::default(), DT);
-    }
-    assert!(
-        (rg.state.p_q - s.p_q).norm() < 1e-9 && (rg.state.p_l - s.p_l).norm() < 1e-9,
-        "hover drifted"
-    );
-    let mut push = RigidPlant::new(v, RateLoopParams::default(), DT, &s).unwrap();
-    let f = ExternalForces {
-        load: Vector3::new(0.05, 0.0, 0.0),
-        quad: Vector3::new(0.2, 0.0, 0.0),
-    };
-    for _ in 0..200 {
-        push.physics_step(&hover(&v), &f, DT);
-    }
-    assert!(push.state.p_l.x > 1e-3 && push.state.p_q.x > 1e-3);
-    let mut yaw = RigidPlant::new(v, RateLoopParams::default(), DT, &s).unwrap();
-    let cmd = Command {
-        thrust: 4.0 * v.hover_rotor_thrust(),
-        body_rates: Vector3::new(0.0, 0.0, 0.5),
-    };
-    for _ in 0..1000 {
-        yaw.physics_step(&cmd, &ExternalForces::default(), DT);
-    }
-    assert!(controller::math::yaw_of(&yaw.state.attitude) > 0.2);
-}
-
-#[test]
-fn both_plants_refuse_a_non_positive_or_nan_timestep_by_name() {
+fn mujoco_plant_refuses_a_non_positive_or_nan_timestep_by_name() {
     let v = VehicleParams::default();
     let s = hanging(
         &v,
@@ -318,14 +266,9 @@ fn both_plants_refuse_a_non_positive_or_nan_timestep_by_name() {
         -Vector3::z(),
     );
     for dt in [0.0, -1e-3, f64::NAN] {
-        let rigid = RigidPlant::new(v, RateLoopParams::default(), dt, &s)
-            .err()
-            .unwrap();
         let mujoco = MujocoPlant::new(v, RateLoopParams::default(), dt, &s)
             .err()
             .unwrap();
-        for e in [rigid, mujoco] {
-            assert!(e.contains("timestep must be positive"), "{e}");
-        }
+        assert!(mujoco.contains("timestep must be positive"), "{mujoco}");
     }
 }

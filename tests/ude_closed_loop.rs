@@ -20,7 +20,7 @@ fn load_acceleration(plant: &PaperPlant, thrust: f64, f: &ExternalForces) -> Vec
 #[test]
 fn load_ude_tracks_the_filtered_lumped_disturbance_of_constant_forces() {
     let params = ModelParams::default();
-    let mut plant = PaperPlant::new(params, &InitialState::default());
+    let mut plant = PaperPlant::new(params, &InitialState::default(), 1e-3);
     let mut ctl = UdeController::new(UdeParams::default());
     let k_l = ctl.params.gains.k_l;
     let traj = TrajectorySpec::Hover {
@@ -49,7 +49,7 @@ fn load_ude_tracks_the_filtered_lumped_disturbance_of_constant_forces() {
         let thrust = out.command.thrust;
         let acc0 = load_acceleration(&plant, thrust, &forces);
         let a0 = out.diagnostics.f_xd / params.m_l + e3() * params.g;
-        plant.step(&out.command, &forces, h);
+        plant.advance(&out.command, &forces, h);
         let acc1 = load_acceleration(&plant, thrust, &forces);
         let e = (-k_l * h).exp();
         let c = 1.0 - e;

@@ -114,7 +114,7 @@ struct Rig {
 impl Rig {
     fn new(seed: u64) -> Self {
         Rig {
-            plant: PaperPlant::new(ModelParams::default(), &InitialState::default()),
+            plant: PaperPlant::new(ModelParams::default(), &InitialState::default(), H),
             dist: Disturbances::new(&DisturbanceConfig {
                 seed,
                 ..Default::default()
@@ -148,7 +148,7 @@ impl Rig {
             body_rates: nalgebra::Vector3::new(c[1], c[2], c[3]),
         };
         let f = self.dist.forces(self.t, H);
-        self.plant.step(&cmd, &f, H);
+        self.plant.advance(&cmd, &f, H);
         self.steps += 1;
         self.t = self.steps as f64 * H;
         c
@@ -247,7 +247,7 @@ fn closed_loop_matches_in_process_with(
         offset: [0.0; 3],
     }
     .build();
-    let mut plant = PaperPlant::new(ModelParams::default(), &InitialState::default());
+    let mut plant = PaperPlant::new(ModelParams::default(), &InitialState::default(), H);
     let mut dist = Disturbances::new(&config);
     for i in 0..steps {
         let t = i as f64 * H;
@@ -266,7 +266,7 @@ fn closed_loop_matches_in_process_with(
             direct.map(f64::to_bits),
             "differ at t = {t}"
         );
-        plant.step(&out.command, &dist.forces(t, H), H);
+        plant.advance(&out.command, &dist.forces(t, H), H);
     }
     assert_eq!(
         rig.plant.state, plant.state,

@@ -4,7 +4,7 @@
 
 use crate::frame::{flip, mj_quat_from_paper_rotation, paper_rotation_from_mj_quat};
 use crate::mjcf::model_xml;
-use crate::state::{RigidState, StepReport};
+use crate::state::{ExternalForces, RigidPhysics, RigidState, StepReport};
 use crate::vehicle::{FlightController, RateLoopParams, VehicleParams};
 use controller::Command;
 use mujoco_rs::prelude::*;
@@ -120,12 +120,7 @@ impl MujocoPlant {
 
     /// One physics step: the flight controller turns `(T, ω_Q)` into rotor commands, the
     /// external forces (paper frame, at the centres of mass) go to `xfrc_applied`, `mj_step`.
-    pub fn step(
-        &mut self,
-        command: &Command,
-        load_force: &Vector3<f64>,
-        quad_force: &Vector3<f64>,
-    ) {
+    pub fn step(&mut self, command: &Command, forces: &ExternalForces) -> StepReport {
         let vq = self.quad_qvel;
         let qvel = self.data.qvel();
         let rates = flip(&Vector3::new(qvel[vq + 3], qvel[vq + 4], qvel[vq + 5]));
@@ -135,7 +130,7 @@ impl MujocoPlant {
         self.data
             .ctrl_mut()
             .copy_from_slice(rotors.thrusts.as_slice());
-        let (fq, fl) = (flip(quad_force), flip(load_force));
+        let (fq, fl) = (flip(&forces.quad), flip(&forces.load));
         let (bq, bl) = (self.quad_body, self.load_body);
         let x = self.data.xfrc_applied_mut();
         x[bq] = [fq.x, fq.y, fq.z, 0.0, 0.0, 0.0];
@@ -146,6 +141,7 @@ impl MujocoPlant {
             slack: self.is_slack(),
             saturated: rotors.saturated,
         };
+        self.report
     }
 
     pub fn report(&self) -> StepReport {
@@ -170,5 +166,14 @@ impl MujocoPlant {
     /// Total count of MuJoCo warnings raised so far.
     pub fn warnings(&self) -> i32 {
         self.data.ffi().warning.iter().map(|w| w.number).sum()
+    }
+}
+
+impl RigidPhysics for MujocoPlant {
+    fn physics_step(&mut self, command: &Command, forces: &ExternalForces) -> StepReport {
+        self.step(command, forces)
+    }
+    fn rigid_state(&self) -> RigidState {
+        self.state()
     }
 }

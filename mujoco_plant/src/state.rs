@@ -1,8 +1,8 @@
 //! The state of a rigid quadrotor with a slung load, in the paper's frame, shared by the
 //! MuJoCo plant and the rigid analytic plant.
 
-use controller::Measurement;
 use controller::math::project_out;
+use controller::{Command, Measurement};
 use nalgebra::{Matrix3, Vector3, Vector4};
 
 /// Full state of the rigid model. Inertial frame `e3` down; body frame forward-right-down.
@@ -76,4 +76,24 @@ pub struct StepReport {
     pub slack: bool,
     /// A rotor command hit its limit.
     pub saturated: bool,
+}
+
+/// External forces on the two bodies, inertial frame (`e3` down) [N], held over a step.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct ExternalForces {
+    /// `d_L`: on the load.
+    pub load: Vector3<f64>,
+    /// `d_Q`: on the quadrotor (at its centre of mass).
+    pub quad: Vector3<f64>,
+}
+
+/// The one step interface of both rigid plants (MuJoCo's and the Rust cross-check): each
+/// physics step runs the flight controller on the held command, then integrates over the
+/// plant's own fixed timestep (given at construction). How many steps make a control period is the runner's
+/// choice, not the plant's.
+pub trait RigidPhysics {
+    /// One physics step with `command` and `forces` held; what happened in it.
+    fn physics_step(&mut self, command: &Command, forces: &ExternalForces) -> StepReport;
+    /// The state now, paper frame.
+    fn rigid_state(&self) -> RigidState;
 }

@@ -1,7 +1,8 @@
 //! The MuJoCo boundary: frames, signs and equilibria, each against what physics says.
+#![cfg(feature = "mujoco")]
 
 use controller::math::{e3, exp_so3, yaw_of};
-use mujoco_plant::{MujocoPlant, RateLoopParams, RigidState, VehicleParams};
+use mujoco_plant::{ExternalForces, MujocoPlant, RateLoopParams, RigidState, VehicleParams};
 use nalgebra::{Matrix3, Vector3};
 
 const DT: f64 = 1e-3;
@@ -52,7 +53,7 @@ fn hover_is_an_equilibrium_and_the_tension_is_the_load_weight() {
     let mut p = plant(&v);
     let start = p.state();
     for _ in 0..2000 {
-        p.step(&hover_cmd(&v), &Vector3::zeros(), &Vector3::zeros());
+        p.step(&hover_cmd(&v), &ExternalForces::default());
     }
     let s = p.state();
     let drift = (s.p_q - start.p_q).norm().max((s.p_l - start.p_l).norm());
@@ -75,8 +76,10 @@ fn a_push_along_plus_x_moves_along_plus_x_and_gravity_pulls_along_plus_e3() {
     for _ in 0..200 {
         p.step(
             &hover_cmd(&v),
-            &Vector3::new(0.05, 0.0, 0.0),
-            &Vector3::new(0.2, 0.0, 0.0),
+            &ExternalForces {
+                load: Vector3::new(0.05, 0.0, 0.0),
+                quad: Vector3::new(0.2, 0.0, 0.0),
+            },
         );
     }
     assert!(p.state().p_l.x > x0 + 1e-3 && p.state().p_q.x > x0 + 1e-3);
@@ -95,7 +98,7 @@ fn a_push_along_plus_x_moves_along_plus_x_and_gravity_pulls_along_plus_e3() {
     };
     q.set_state(&st);
     for _ in 0..100 {
-        q.step(&cmd, &Vector3::zeros(), &Vector3::zeros());
+        q.step(&cmd, &ExternalForces::default());
     }
     let fall = q.state().p_q.z - z0;
     let free_fall = 0.5 * v.model.g * 0.1 * 0.1;
@@ -103,7 +106,7 @@ fn a_push_along_plus_x_moves_along_plus_x_and_gravity_pulls_along_plus_e3() {
         (fall / free_fall - 1.0).abs() < 1e-2,
         "fell {fall} m, free fall {free_fall} m"
     );
-    p.step(&hover_cmd(&v), &Vector3::zeros(), &Vector3::zeros());
+    p.step(&hover_cmd(&v), &ExternalForces::default());
 }
 
 #[test]
@@ -116,7 +119,7 @@ fn positive_yaw_rate_command_turns_positive_yaw() {
         body_rates: Vector3::new(0.0, 0.0, 0.5),
     };
     for _ in 0..1000 {
-        p.step(&cmd, &Vector3::zeros(), &Vector3::zeros());
+        p.step(&cmd, &ExternalForces::default());
     }
     let s = p.state();
     assert!(s.body_rates.z > 0.3, "body rate {}", s.body_rates.z);
@@ -139,7 +142,7 @@ fn free_joint_angular_velocity_is_body_frame() {
         thrust: 4.0 * v.hover_rotor_thrust(),
         body_rates: Vector3::new(1.0, 0.0, 0.0),
     };
-    p.step(&cmd, &Vector3::zeros(), &Vector3::zeros());
+    p.step(&cmd, &ExternalForces::default());
     let r1 = p.state().attitude;
     let dt = DT;
     let rdot = (r1 - r0) / dt;

@@ -15,7 +15,7 @@
 //! Integrator: classical RK4 on `(p_L, v_L, n, ω)` with `R` exact inside the step, then `n`
 //! renormalised and `ω` projected onto `n`'s normal plane (removes round-off drift only).
 
-use super::{ExternalForces, Plant};
+use super::{ExternalForces, Plant, StepReport};
 use controller::math::{e3, exp_so3, orthonormalize};
 
 /// One Newton-Schulz step towards SO(3), `R (3I - RᵀR)/2`: removes the round-off of a product of
@@ -70,6 +70,8 @@ pub struct PaperState {
 pub struct PaperPlant {
     pub params: ModelParams,
     pub state: PaperState,
+    /// The step [s] of [`Plant::step`].
+    pub dt: f64,
     last_tension: f64,
 }
 
@@ -77,7 +79,8 @@ pub struct PaperPlant {
 type Rates = (Vector3<f64>, Vector3<f64>, Vector3<f64>, Vector3<f64>);
 
 impl PaperPlant {
-    pub fn new(params: ModelParams, init: &InitialState) -> Self {
+    /// The plant at `init`, stepping by `dt` [s] in [`Plant::step`].
+    pub fn new(params: ModelParams, init: &InitialState, dt: f64) -> Self {
         let n = init.cable_direction.normalize();
         let state = PaperState {
             p_l: init.load_position,
@@ -90,8 +93,69 @@ impl PaperPlant {
         PaperPlant {
             params,
             state,
+            dt,
             last_tension: f64::NAN,
         }
+    }
+
+    /// Advance by `dt` [s] (RK4), the command and forces held; the tension during the step.
+    pub fn advance(&mut self, command: &Command, forces: &ExternalForces, dt: f64) -> StepReport {
+        let s = self.state;
+        let thrust = command.thrust;
+        let half = exp_so3(&(command.body_rates * (0.5 * dt)));
+        let (r_half, r_full) = (s.attitude * half, s.attitude * half * half);
+        let (r0, rh, r1) = (s.attitude * e3(), r_half * e3(), r_full * e3());
+        let f = forces;
+        let k1 = self.rates(&s.v_l, &s.n, &s.omega, thrust, &r0, f);
+        let k2 = self.rates(
+            &(s.v_l + k1.1 * (0.5 * dt)),
+            &(s.n + k1.2 * (0.5 * dt)),
+            &(s.omega + k1.3 * (0.5 * dt)),
+            thrust,
+            &rh,
+            f,
+        );
+        let k3 = self.rates(
+            &(s.v_l + k2.1 * (0.5 * dt)),
+            &(s.n + k2.2 * (0.5 * dt)),
+            &(s.omega + k2.3 * (0.5 * dt)),
+            thrust,
+            &rh,
+            f,
+        );
+        let k4 = self.rates(
+            &(s.v_l + k3.1 * dt),
+            &(s.n + k3.2 * dt),
+            &(s.omega + k3.3 * dt),
+            thrust,
+            &r1,
+            f,
+        );
+        let w = dt / 6.0;
+        let p_l = s.p_l + (k1.0 + (k2.0 + k3.0) * 2.0 + k4.0) * w;
+        let v_l = s.v_l + (k1.1 + (k2.1 + k3.1) * 2.0 + k4.1) * w;
+        let n = (s.n + (k1.2 + (k2.2 + k3.2) * 2.0 + k4.2) * w).normalize();
+        let omega_raw = s.omega + (k1.3 + (k2.3 + k3.3) * 2.0 + k4.3) * w;
+        let omega = omega_raw - n * n.dot(&omega_raw);
+        self.last_tension = self.tension_at(&s.n, &s.omega, thrust, &r0, f);
+        self.state = PaperState {
+            p_l,
+            v_l,
+            n,
+            omega,
+            attitude: renormalize(&r_full),
+            t: s.t + dt,
+        };
+        StepReport {
+            tension: self.last_tension,
+            slack: self.last_tension < 0.0,
+            saturated: false,
+        }
+    }
+
+    /// Cable tension `T_L` during the last step [N] (negative: the taut model needed a push).
+    pub fn tension(&self) -> f64 {
+        self.last_tension
     }
 
     /// Cable tension `T_L` [N] (Sec. III, below (4)) at a state, thrust `T` along `-r`.
@@ -148,61 +212,16 @@ impl Plant for PaperPlant {
         }
     }
 
-    fn step(&mut self, command: &Command, forces: &ExternalForces, dt: f64) {
-        let s = self.state;
-        let thrust = command.thrust;
-        let half = exp_so3(&(command.body_rates * (0.5 * dt)));
-        let (r_half, r_full) = (s.attitude * half, s.attitude * half * half);
-        let (r0, rh, r1) = (s.attitude * e3(), r_half * e3(), r_full * e3());
-        let f = forces;
-        let k1 = self.rates(&s.v_l, &s.n, &s.omega, thrust, &r0, f);
-        let k2 = self.rates(
-            &(s.v_l + k1.1 * (0.5 * dt)),
-            &(s.n + k1.2 * (0.5 * dt)),
-            &(s.omega + k1.3 * (0.5 * dt)),
-            thrust,
-            &rh,
-            f,
-        );
-        let k3 = self.rates(
-            &(s.v_l + k2.1 * (0.5 * dt)),
-            &(s.n + k2.2 * (0.5 * dt)),
-            &(s.omega + k2.3 * (0.5 * dt)),
-            thrust,
-            &rh,
-            f,
-        );
-        let k4 = self.rates(
-            &(s.v_l + k3.1 * dt),
-            &(s.n + k3.2 * dt),
-            &(s.omega + k3.3 * dt),
-            thrust,
-            &r1,
-            f,
-        );
-        let w = dt / 6.0;
-        let p_l = s.p_l + (k1.0 + (k2.0 + k3.0) * 2.0 + k4.0) * w;
-        let v_l = s.v_l + (k1.1 + (k2.1 + k3.1) * 2.0 + k4.1) * w;
-        let n = (s.n + (k1.2 + (k2.2 + k3.2) * 2.0 + k4.2) * w).normalize();
-        let omega_raw = s.omega + (k1.3 + (k2.3 + k3.3) * 2.0 + k4.3) * w;
-        let omega = omega_raw - n * n.dot(&omega_raw);
-        self.last_tension = self.tension_at(&s.n, &s.omega, thrust, &r0, f);
-        self.state = PaperState {
-            p_l,
-            v_l,
-            n,
-            omega,
-            attitude: renormalize(&r_full),
-            t: s.t + dt,
-        };
+    fn step(&mut self, command: &Command, forces: &ExternalForces) -> StepReport {
+        self.advance(command, forces, self.dt)
+    }
+
+    fn timestep(&self) -> f64 {
+        self.dt
     }
 
     fn time(&self) -> f64 {
         self.state.t
-    }
-
-    fn tension(&self) -> f64 {
-        self.last_tension
     }
 
     fn name(&self) -> &'static str {

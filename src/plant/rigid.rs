@@ -14,10 +14,10 @@
 //! - Integration: RK4 with the rotor thrusts exact at each stage; after a taut step, the length
 //!   and its rate are projected back onto the constraint (round-off only).
 
-use super::{ExternalForces, Plant};
+use super::{ExternalForces, Plant, StepReport};
 use controller::math::{e3, orthonormalize, skew};
 use controller::{Command, Measurement};
-use mujoco_plant::{FlightController, RateLoopParams, RigidState, VehicleParams};
+use mujoco_plant::{FlightController, RateLoopParams, RigidPhysics, RigidState, VehicleParams};
 use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
 
 /// Whether the cable carries tension.
@@ -41,9 +41,8 @@ pub struct RigidPlant {
     j_inv: Matrix3<f64>,
     offset: Vector3<f64>,
     /// Tension at the start of the last physics step [N] (what MuJoCo's tension sensor reports
-    /// after a step), and its lowest value over the last runner step.
+    /// after a step).
     tension: f64,
-    last_tension: f64,
     /// Times at which the cable went slack and re-tautened [s].
     pub slack_events: Vec<f64>,
     pub taut_events: Vec<f64>,
@@ -95,7 +94,6 @@ impl RigidPlant {
             t: 0.0,
             timestep,
             tension: 0.0,
-            last_tension: 0.0,
             slack_events: Vec::new(),
             taut_events: Vec::new(),
             saturated: false,
@@ -246,7 +244,7 @@ impl RigidPlant {
     }
 
     /// One physics step of `h` with the command and forces held.
-    pub fn physics_step(&mut self, command: &Command, ext: &ExternalForces, h: f64) {
+    fn advance(&mut self, command: &Command, ext: &ExternalForces, h: f64) -> StepReport {
         let rotors =
             self.flight
                 .rotor_command(command.thrust, &command.body_rates, &self.state.body_rates);
@@ -296,7 +294,25 @@ impl RigidPlant {
         }
         self.state = next;
         self.t += h;
-        self.last_tension = self.tension;
+        StepReport {
+            tension: self.tension,
+            slack: self.cable == Cable::Slack,
+            saturated: self.saturated,
+        }
+    }
+
+    /// Cable tension at the start of the last physics step [N].
+    pub fn tension(&self) -> f64 {
+        self.tension
+    }
+}
+
+impl RigidPhysics for RigidPlant {
+    fn physics_step(&mut self, command: &Command, forces: &ExternalForces) -> StepReport {
+        self.advance(command, forces, self.timestep)
+    }
+    fn rigid_state(&self) -> RigidState {
+        self.state
     }
 }
 
@@ -305,22 +321,16 @@ impl Plant for RigidPlant {
         self.state.measurement()
     }
 
-    fn step(&mut self, command: &Command, forces: &ExternalForces, dt: f64) {
-        let n = (dt / self.timestep).round().max(1.0) as usize;
-        let mut lowest = f64::INFINITY;
-        for _ in 0..n {
-            self.physics_step(command, forces, dt / n as f64);
-            lowest = lowest.min(self.tension);
-        }
-        self.last_tension = lowest;
+    fn step(&mut self, command: &Command, forces: &ExternalForces) -> StepReport {
+        self.physics_step(command, forces)
+    }
+
+    fn timestep(&self) -> f64 {
+        self.timestep
     }
 
     fn time(&self) -> f64 {
         self.t
-    }
-
-    fn tension(&self) -> f64 {
-        self.last_tension
     }
 
     fn name(&self) -> &'static str {
