@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QslsUdeController" guid="{dfd1208a-0860-11ce-050e-33ea80aa69e4}" description="UDE-based robust controller for a quadrotor with a cable-slung load: measured load and quadrotor states in, thrust and body-rate command out" generationTool="qsls-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="QslsUdeController" guid="{96d071bf-829a-71d9-6fba-42456f5e4072}" description="UDE-based robust controller for a quadrotor with a cable-slung load: measured load and quadrotor states in, thrust and body-rate command out" generationTool="qsls-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="QslsUdeController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -195,34 +195,34 @@
     <!-- index 42 --><ScalarVariable name="diagnostics.e_p_norm" valueReference="41" causality="output" variability="discrete" initial="calculated" description="Load position error norm |e_p|">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 43 --><ScalarVariable name="diagnostics.delta_l_hat[1]" valueReference="42" causality="output" variability="discrete" initial="calculated" description="Load UDE estimate of Delta_L, eq (14), component 1">
+    <!-- index 43 --><ScalarVariable name="diagnostics.delta_l_hat[1]" valueReference="42" causality="output" variability="discrete" initial="calculated" description="Load UDE estimate of Delta_L, eq (14) (the UDE laws; 0 under the geometric law, which has no estimator), component 1">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- index 44 --><ScalarVariable name="diagnostics.delta_l_hat[2]" valueReference="43" causality="output" variability="discrete" initial="calculated" description="Load UDE estimate of Delta_L, eq (14), component 2">
+    <!-- index 44 --><ScalarVariable name="diagnostics.delta_l_hat[2]" valueReference="43" causality="output" variability="discrete" initial="calculated" description="Load UDE estimate of Delta_L, eq (14) (the UDE laws; 0 under the geometric law, which has no estimator), component 2">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- index 45 --><ScalarVariable name="diagnostics.delta_l_hat[3]" valueReference="44" causality="output" variability="discrete" initial="calculated" description="Load UDE estimate of Delta_L, eq (14), component 3">
+    <!-- index 45 --><ScalarVariable name="diagnostics.delta_l_hat[3]" valueReference="44" causality="output" variability="discrete" initial="calculated" description="Load UDE estimate of Delta_L, eq (14) (the UDE laws; 0 under the geometric law, which has no estimator), component 3">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- index 46 --><ScalarVariable name="diagnostics.delta_c_hat[1]" valueReference="45" causality="output" variability="discrete" initial="calculated" description="Cable UDE estimate of Delta_C, component 1">
+    <!-- index 46 --><ScalarVariable name="diagnostics.delta_c_hat[1]" valueReference="45" causality="output" variability="discrete" initial="calculated" description="Cable UDE estimate of Delta_C (the UDE laws; 0 under the geometric law), component 1">
       <Real unit="rad/s2"/>
     </ScalarVariable>
-    <!-- index 47 --><ScalarVariable name="diagnostics.delta_c_hat[2]" valueReference="46" causality="output" variability="discrete" initial="calculated" description="Cable UDE estimate of Delta_C, component 2">
+    <!-- index 47 --><ScalarVariable name="diagnostics.delta_c_hat[2]" valueReference="46" causality="output" variability="discrete" initial="calculated" description="Cable UDE estimate of Delta_C (the UDE laws; 0 under the geometric law), component 2">
       <Real unit="rad/s2"/>
     </ScalarVariable>
-    <!-- index 48 --><ScalarVariable name="diagnostics.delta_c_hat[3]" valueReference="47" causality="output" variability="discrete" initial="calculated" description="Cable UDE estimate of Delta_C, component 3">
+    <!-- index 48 --><ScalarVariable name="diagnostics.delta_c_hat[3]" valueReference="47" causality="output" variability="discrete" initial="calculated" description="Cable UDE estimate of Delta_C (the UDE laws; 0 under the geometric law), component 3">
       <Real unit="rad/s2"/>
     </ScalarVariable>
-    <!-- index 49 --><ScalarVariable name="diagnostics.n_d[1]" valueReference="48" causality="output" variability="discrete" initial="calculated" description="Desired cable direction n_d = F_xd/|F_xd|, component 1">
+    <!-- index 49 --><ScalarVariable name="diagnostics.n_d[1]" valueReference="48" causality="output" variability="discrete" initial="calculated" description="Desired cable direction: n_d = F_xd/|F_xd| under the UDE laws, -q_c under the geometric law, component 1">
       <Real/>
     </ScalarVariable>
-    <!-- index 50 --><ScalarVariable name="diagnostics.n_d[2]" valueReference="49" causality="output" variability="discrete" initial="calculated" description="Desired cable direction n_d = F_xd/|F_xd|, component 2">
+    <!-- index 50 --><ScalarVariable name="diagnostics.n_d[2]" valueReference="49" causality="output" variability="discrete" initial="calculated" description="Desired cable direction: n_d = F_xd/|F_xd| under the UDE laws, -q_c under the geometric law, component 2">
       <Real/>
     </ScalarVariable>
-    <!-- index 51 --><ScalarVariable name="diagnostics.n_d[3]" valueReference="50" causality="output" variability="discrete" initial="calculated" description="Desired cable direction n_d = F_xd/|F_xd|, component 3">
+    <!-- index 51 --><ScalarVariable name="diagnostics.n_d[3]" valueReference="50" causality="output" variability="discrete" initial="calculated" description="Desired cable direction: n_d = F_xd/|F_xd| under the UDE laws, -q_c under the geometric law, component 3">
       <Real/>
     </ScalarVariable>
-    <!-- index 52 --><ScalarVariable name="diagnostics.t_x" valueReference="51" causality="output" variability="discrete" initial="calculated" description="Desired cable tension T_x = n'F_xd, eq (10)">
+    <!-- index 52 --><ScalarVariable name="diagnostics.t_x" valueReference="51" causality="output" variability="discrete" initial="calculated" description="Cable tension the law asks: T_x = n'F_xd, eq (10), under the UDE laws; -A'q under the geometric law">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 53 --><ScalarVariable name="diagnostics.max_feasibility_p" valueReference="52" causality="output" variability="discrete" initial="calculated" description="Largest P(t) of Definition 1 over the reference so far (believed parameters; must stay &lt; 1)">

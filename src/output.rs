@@ -2,66 +2,155 @@
 //! `summary.json`.
 
 use crate::runner::{RunOutput, Sample};
+use controller::{GeometricTerms, LawTerms, UdeTerms};
+use nalgebra::Vector3;
 use std::io::Write;
 use std::path::Path;
 
-/// A column: header (name and unit) and how to read it from a sample.
-type Column = (&'static str, fn(&Sample) -> f64);
+/// The CSV's column names, defined once: the writer ([`columns`]) and the plotter
+/// (`crate::plot`) both use these. Names carry their unit (`_m`, `_m_s2`); a 3-vector is three
+/// columns `<base>_x_<unit>`, `_y_`, `_z_`. Frame: the paper's (`e3` down).
+pub mod col {
+    /// A 3-vector's three columns.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub struct Vec3 {
+        pub base: &'static str,
+        pub unit: &'static str,
+    }
 
-macro_rules! vec3_columns {
-    ($name:literal, $unit:literal, $s:ident => $e:expr) => {
-        [
-            (
-                concat!($name, "_x_", $unit),
-                (|$s: &Sample| $e.x) as fn(&Sample) -> f64,
-            ),
-            (
-                concat!($name, "_y_", $unit),
-                (|$s: &Sample| $e.y) as fn(&Sample) -> f64,
-            ),
-            (
-                concat!($name, "_z_", $unit),
-                (|$s: &Sample| $e.z) as fn(&Sample) -> f64,
-            ),
-        ]
-    };
+    impl Vec3 {
+        /// The column of component `axis` (`'x'`, `'y'`, `'z'`).
+        pub fn name(&self, axis: char) -> String {
+            format!("{}_{axis}_{}", self.base, self.unit)
+        }
+    }
+
+    const fn v(base: &'static str, unit: &'static str) -> Vec3 {
+        Vec3 { base, unit }
+    }
+
+    pub const TIME: &str = "t_s";
+    pub const P_D: Vec3 = v("p_d", "m");
+    pub const P_LOAD: Vec3 = v("p_load", "m");
+    pub const V_LOAD: Vec3 = v("v_load", "m_s");
+    pub const P_QUAD: Vec3 = v("p_quad", "m");
+    pub const P_QUAD_DESIRED: Vec3 = v("p_quad_desired", "m");
+    pub const E_P: Vec3 = v("e_p", "m");
+    pub const LOAD_ERROR: &str = "load_error_m";
+    pub const QUAD_ERROR: &str = "quad_error_m";
+    pub const N: Vec3 = v("n", "1");
+    pub const N_D: Vec3 = v("n_d", "1");
+    pub const OMEGA: Vec3 = v("omega", "rad_s");
+    pub const CABLE_ANGLE: &str = "cable_angle_deg";
+    pub const CABLE_RATE: &str = "cable_rate_deg_s";
+    pub const THRUST: &str = "thrust_n";
+    pub const BODY_RATE: Vec3 = v("body_rate", "rad_s");
+    pub const D_LOAD: Vec3 = v("d_load", "n");
+    pub const D_QUAD: Vec3 = v("d_quad", "n");
+    pub const DELTA_L_EXTERNAL: Vec3 = v("delta_l_external", "m_s2");
+    pub const DELTA_C_EXTERNAL: Vec3 = v("delta_c_external", "rad_s2");
+    pub const TENSION: &str = "tension_n";
+    pub const FEASIBILITY_P: &str = "feasibility_p";
+    // the UDE law's terms
+    pub const DELTA_L_HAT: Vec3 = v("delta_l_hat", "m_s2");
+    pub const DELTA_C_HAT: Vec3 = v("delta_c_hat", "rad_s2");
+    pub const T_X: &str = "t_x_n";
+    pub const E_R: Vec3 = v("e_r", "1");
+    // the geometric law's terms
+    pub const LOAD_FORCE_A: Vec3 = v("load_force_a", "n");
+    pub const TENSION_DEMAND: &str = "tension_demand_n";
+    pub const E_Q: Vec3 = v("e_q", "1");
+    pub const E_Q_DOT: Vec3 = v("e_q_dot", "1_s");
+    pub const E_ROT: Vec3 = v("e_rot", "1");
 }
 
-/// Every CSV column, in order. Frame: the paper's (`e3` down).
-pub fn columns() -> Vec<Column> {
-    let mut c: Vec<Column> = vec![("t_s", |s| s.t)];
-    c.extend(vec3_columns!("p_d", "m", s => s.p_d));
-    c.extend(vec3_columns!("p_load", "m", s => s.p_l));
-    c.extend(vec3_columns!("v_load", "m_s", s => s.v_l));
-    c.extend(vec3_columns!("p_quad", "m", s => s.p_q));
-    c.extend(vec3_columns!("p_quad_desired", "m", s => s.p_q_desired));
-    c.extend(vec3_columns!("e_p", "m", s => s.diagnostics.e_p));
-    c.push(("load_error_m", |s| s.load_error));
-    c.push(("quad_error_m", |s| s.quad_error));
-    c.extend(vec3_columns!("n", "1", s => s.diagnostics.n));
-    c.extend(vec3_columns!("n_d", "1", s => s.diagnostics.n_d));
-    c.extend(vec3_columns!("omega", "rad_s", s => s.diagnostics.omega));
-    c.push(("cable_angle_deg", |s| s.cable_angle_deg));
-    c.push(("cable_rate_deg_s", |s| s.cable_rate_deg_s));
-    c.push(("thrust_n", |s| s.command.thrust));
-    c.extend(vec3_columns!("body_rate", "rad_s", s => s.command.body_rates));
-    c.extend(vec3_columns!("delta_l_hat", "m_s2", s => s.diagnostics.delta_l_hat));
-    c.extend(vec3_columns!("delta_c_hat", "rad_s2", s => s.diagnostics.delta_c_hat));
-    c.push(("t_x_n", |s| s.diagnostics.t_x));
-    c.extend(vec3_columns!("e_r", "1", s => s.diagnostics.e_r));
-    c.extend(vec3_columns!("d_load", "n", s => s.forces.load));
-    c.extend(vec3_columns!("d_quad", "n", s => s.forces.quad));
-    c.extend(vec3_columns!("delta_l_external", "m_s2", s => s.delta_l_external));
-    c.extend(vec3_columns!("delta_c_external", "rad_s2", s => s.delta_c_external));
-    c.push(("tension_n", |s| s.tension));
-    c.push(("feasibility_p", |s| s.feasibility_p));
+/// A column: its header (name and unit) and how to read it from a sample.
+pub type Column = (String, Box<dyn Fn(&Sample) -> f64>);
+
+fn scalar(name: &str, f: impl Fn(&Sample) -> f64 + 'static) -> Column {
+    (name.to_string(), Box::new(f))
+}
+
+fn vec3(c: col::Vec3, f: impl Fn(&Sample) -> Vector3<f64> + Copy + 'static) -> [Column; 3] {
+    [
+        (
+            c.name('x'),
+            Box::new(move |s: &Sample| f(s).x) as Box<dyn Fn(&Sample) -> f64>,
+        ),
+        (c.name('y'), Box::new(move |s: &Sample| f(s).y)),
+        (c.name('z'), Box::new(move |s: &Sample| f(s).z)),
+    ]
+}
+
+/// The UDE law's terms of a sample (zero for a sample of another law: a log holds one law).
+fn ude(s: &Sample) -> UdeTerms {
+    s.diagnostics.law.ude().copied().unwrap_or_default()
+}
+
+fn geometric(s: &Sample) -> GeometricTerms {
+    match s.diagnostics.law {
+        LawTerms::Geometric(g) => g,
+        LawTerms::Ude(_) => GeometricTerms::default(),
+    }
+}
+
+/// Every CSV column of a run whose law left terms like `law`, in order: the core every law
+/// has, then what that law really computes.
+pub fn columns(law: &LawTerms) -> Vec<Column> {
+    let mut c: Vec<Column> = vec![scalar(col::TIME, |s| s.t)];
+    c.extend(vec3(col::P_D, |s| s.p_d));
+    c.extend(vec3(col::P_LOAD, |s| s.p_l));
+    c.extend(vec3(col::V_LOAD, |s| s.v_l));
+    c.extend(vec3(col::P_QUAD, |s| s.p_q));
+    c.extend(vec3(col::P_QUAD_DESIRED, |s| s.p_q_desired));
+    c.extend(vec3(col::E_P, |s| s.diagnostics.e_p));
+    c.push(scalar(col::LOAD_ERROR, |s| s.load_error));
+    c.push(scalar(col::QUAD_ERROR, |s| s.quad_error));
+    c.extend(vec3(col::N, |s| s.diagnostics.n));
+    c.extend(vec3(col::N_D, |s| s.diagnostics.n_d));
+    c.extend(vec3(col::OMEGA, |s| s.diagnostics.omega));
+    c.push(scalar(col::CABLE_ANGLE, |s| s.cable_angle_deg));
+    c.push(scalar(col::CABLE_RATE, |s| s.cable_rate_deg_s));
+    c.push(scalar(col::THRUST, |s| s.command.thrust));
+    c.extend(vec3(col::BODY_RATE, |s| s.command.body_rates));
+    match law {
+        LawTerms::Ude(_) => {
+            c.extend(vec3(col::DELTA_L_HAT, |s| ude(s).delta_l_hat));
+            c.extend(vec3(col::DELTA_C_HAT, |s| ude(s).delta_c_hat));
+            c.push(scalar(col::T_X, |s| ude(s).t_x));
+            c.extend(vec3(col::E_R, |s| ude(s).e_r));
+        }
+        LawTerms::Geometric(_) => {
+            c.extend(vec3(col::LOAD_FORCE_A, |s| geometric(s).load_force));
+            c.push(scalar(col::TENSION_DEMAND, |s| geometric(s).tension_demand));
+            c.extend(vec3(col::E_Q, |s| geometric(s).e_q));
+            c.extend(vec3(col::E_Q_DOT, |s| geometric(s).e_q_dot));
+            c.extend(vec3(col::E_ROT, |s| geometric(s).e_rot));
+        }
+    }
+    c.extend(vec3(col::D_LOAD, |s| s.forces.load));
+    c.extend(vec3(col::D_QUAD, |s| s.forces.quad));
+    c.extend(vec3(col::DELTA_L_EXTERNAL, |s| s.delta_l_external));
+    c.extend(vec3(col::DELTA_C_EXTERNAL, |s| s.delta_c_external));
+    c.push(scalar(col::TENSION, |s| s.tension));
+    c.push(scalar(col::FEASIBILITY_P, |s| s.feasibility_p));
     c
 }
 
+/// The columns of this log (its first sample's law).
+pub fn columns_of(samples: &[Sample]) -> Vec<Column> {
+    columns(
+        &samples
+            .first()
+            .map(|s| s.diagnostics.law)
+            .unwrap_or_default(),
+    )
+}
+
 pub fn write_timeseries(path: &Path, samples: &[Sample]) -> std::io::Result<()> {
-    let cols = columns();
+    let cols = columns_of(samples);
     let mut w = std::io::BufWriter::new(std::fs::File::create(path)?);
-    let header: Vec<&str> = cols.iter().map(|c| c.0).collect();
+    let header: Vec<&str> = cols.iter().map(|c| c.0.as_str()).collect();
     writeln!(w, "{}", header.join(","))?;
     for s in samples {
         for (i, (_, f)) in cols.iter().enumerate() {

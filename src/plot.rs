@@ -1,7 +1,7 @@
 //! Plots of a run, mirroring the paper's figures, drawn from the columns of `timeseries.csv`
 //! (so `qsls plot DIR` re-plots a saved run exactly as `qsls validate` plots a fresh one).
 
-use crate::output::columns;
+use crate::output::{col, columns_of};
 use crate::runner::Sample;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
@@ -15,9 +15,9 @@ pub struct Table {
 
 impl Table {
     pub fn from_samples(samples: &[Sample]) -> Self {
-        let cols = columns();
+        let cols = columns_of(samples);
         Table {
-            names: cols.iter().map(|c| c.0.to_string()).collect(),
+            names: cols.iter().map(|c| c.0.clone()).collect(),
             cols: cols
                 .iter()
                 .map(|(_, f)| samples.iter().map(f).collect())
@@ -51,6 +51,11 @@ impl Table {
             }
         }
         Ok(Table { names, cols })
+    }
+
+    /// Whether the table has the column `name`.
+    pub fn has(&self, name: &str) -> bool {
+        self.names.iter().any(|n| n == name)
     }
 
     pub fn col(&self, name: &str) -> Result<&[f64], String> {
@@ -164,15 +169,12 @@ fn path_plot(path: &Path, title: &str, t: &Table) -> Result<(), String> {
         (&right, "side view", "height -z", true),
     ];
     for (area, name, ylabel, side) in views {
-        let get = |base: &str| -> Result<Vec<(f64, f64)>, String> {
-            let x = t.col(&format!("{base}_x_m"))?;
+        let get = |c: col::Vec3| -> Result<Vec<(f64, f64)>, String> {
+            let x = t.col(&c.name('x'))?;
             let y = if side {
-                t.col(&format!("{base}_z_m"))?
-                    .iter()
-                    .map(|z| -z)
-                    .collect::<Vec<_>>()
+                t.col(&c.name('z'))?.iter().map(|z| -z).collect::<Vec<_>>()
             } else {
-                t.col(&format!("{base}_y_m"))?.to_vec()
+                t.col(&c.name('y'))?.to_vec()
             };
             Ok(x.iter()
                 .zip(y)
@@ -180,7 +182,7 @@ fn path_plot(path: &Path, title: &str, t: &Table) -> Result<(), String> {
                 .map(|(a, b)| (*a, b))
                 .collect())
         };
-        let (reference, actual) = (get("p_d")?, get("p_load")?);
+        let (reference, actual) = (get(col::P_D)?, get(col::P_LOAD)?);
         let all = reference.iter().chain(&actual);
         let (mut x0, mut x1, mut y0, mut y1) = (
             f64::INFINITY,
@@ -237,26 +239,16 @@ fn line(label: &str, values: &[f64]) -> Series<'static> {
     (label.to_string(), values.to_vec(), None, true)
 }
 
-fn xyz(t: &Table, base: &str, unit: &str, label: &str) -> Result<Vec<Series<'static>>, String> {
-    ["x", "y", "z"]
+fn xyz(t: &Table, c: col::Vec3, label: &str) -> Result<Vec<Series<'static>>, String> {
+    ['x', 'y', 'z']
         .iter()
-        .map(|c| {
-            Ok(line(
-                &format!("{label} {c}"),
-                t.col(&format!("{base}_{c}_{unit}"))?,
-            ))
-        })
+        .map(|&axis| Ok(line(&format!("{label} {axis}"), t.col(&c.name(axis))?)))
         .collect()
 }
 
 /// The same, drawn clipped to the other lines' range (a reference that may spike).
-fn xyz_reference(
-    t: &Table,
-    base: &str,
-    unit: &str,
-    label: &str,
-) -> Result<Vec<Series<'static>>, String> {
-    Ok(xyz(t, base, unit, label)?
+fn xyz_reference(t: &Table, c: col::Vec3, label: &str) -> Result<Vec<Series<'static>>, String> {
+    Ok(xyz(t, c, label)?
         .into_iter()
         .map(|(l, v, c, _)| (l, v, c, false))
         .collect())
@@ -273,8 +265,8 @@ pub fn plot_run(
     disturbance_free: Option<&Table>,
 ) -> Result<Vec<PathBuf>, String> {
     std::fs::create_dir_all(dir).map_err(err)?;
-    let time = t.col("t_s")?;
-    let err_load = t.col("load_error_m")?;
+    let time = t.col(col::TIME)?;
+    let err_load = t.col(col::LOAD_ERROR)?;
     let in_window: Vec<f64> = time
         .iter()
         .zip(err_load)
@@ -301,7 +293,7 @@ pub fn plot_run(
             (
                 "quadrotor position error",
                 "|p_Q - p_Qd| [m]",
-                vec![line("|p_Q - (p_d + l n_d)|", t.col("quad_error_m")?)],
+                vec![line("|p_Q - (p_d + l n_d)|", t.col(col::QUAD_ERROR)?)],
             ),
         ],
     )?;
@@ -315,49 +307,82 @@ pub fn plot_run(
             (
                 "cable angle from vertical",
                 "theta [deg]",
-                vec![line("theta = arccos(-n'e3)", t.col("cable_angle_deg")?)],
+                vec![line("theta = arccos(-n'e3)", t.col(col::CABLE_ANGLE)?)],
             ),
             (
                 "cable angular velocity (as the controller measured it)",
                 "|omega| [deg/s]",
-                vec![line("|omega|", t.col("cable_rate_deg_s")?)],
+                vec![line("|omega|", t.col(col::CABLE_RATE)?)],
             ),
             (
                 "cable tension",
                 "T_L [N]",
-                vec![line("tension", t.col("tension_n")?)],
+                vec![line("tension", t.col(col::TENSION)?)],
             ),
         ],
     )?;
     files.push(f);
+    if t.has(&col::DELTA_L_HAT.name('x')) {
+        files.push(estimates_plot(t, title, dir, disturbance_free)?);
+    }
+    let f = dir.join("commands.png");
+    time_panels(
+        &f,
+        &format!("{title}: commands"),
+        time,
+        &[
+            (
+                "collective thrust",
+                "T [N]",
+                vec![line("T", t.col(col::THRUST)?)],
+            ),
+            (
+                "body-rate command",
+                "omega_Q [rad/s]",
+                xyz(t, col::BODY_RATE, "omega_Q")?,
+            ),
+        ],
+    )?;
+    files.push(f);
+    let f = dir.join("path.png");
+    path_plot(&f, &format!("{title}: load path"), t)?;
+    files.push(f);
+    Ok(files)
+}
+
+/// The UDE estimates against the external-force parts of the lumped disturbances (laws that
+/// estimate them only).
+fn estimates_plot(
+    t: &Table,
+    title: &str,
+    dir: &Path,
+    disturbance_free: Option<&Table>,
+) -> Result<PathBuf, String> {
+    let time = t.col(col::TIME)?;
     let f = dir.join("estimates.png");
-    let mut load = xyz(t, "delta_l_hat", "m_s2", "Delta_L-hat")?;
+    let mut load = xyz(t, col::DELTA_L_HAT, "Delta_L-hat")?;
     load.extend(xyz_reference(
         t,
-        "delta_l_external",
-        "m_s2",
+        col::DELTA_L_EXTERNAL,
         "external-force part of Delta_L",
     )?);
-    let mut cable = xyz(t, "delta_c_hat", "rad_s2", "Delta_C-hat")?;
+    let mut cable = xyz(t, col::DELTA_C_HAT, "Delta_C-hat")?;
     if let Some(free) = disturbance_free {
         let label = "(disturbance-free model)";
         load.extend(xyz(
             free,
-            "delta_l_hat",
-            "m_s2",
+            col::DELTA_L_HAT,
             &format!("Delta_L-hat {label}"),
         )?);
         cable.extend(xyz(
             free,
-            "delta_c_hat",
-            "rad_s2",
+            col::DELTA_C_HAT,
             &format!("Delta_C-hat {label}"),
         )?);
     }
     cable.extend(xyz_reference(
         t,
-        "delta_c_external",
-        "rad_s2",
+        col::DELTA_C_EXTERNAL,
         "external-force part of Delta_C",
     )?);
     time_panels(
@@ -377,28 +402,5 @@ pub fn plot_run(
             ),
         ],
     )?;
-    files.push(f);
-    let f = dir.join("commands.png");
-    time_panels(
-        &f,
-        &format!("{title}: commands"),
-        time,
-        &[
-            (
-                "collective thrust",
-                "T [N]",
-                vec![line("T", t.col("thrust_n")?)],
-            ),
-            (
-                "body-rate command",
-                "omega_Q [rad/s]",
-                xyz(t, "body_rate", "rad_s", "omega_Q")?,
-            ),
-        ],
-    )?;
-    files.push(f);
-    let f = dir.join("path.png");
-    path_plot(&f, &format!("{title}: load path"), t)?;
-    files.push(f);
-    Ok(files)
+    Ok(f)
 }

@@ -125,11 +125,8 @@ fn checks(s: &Scenario, out: &RunOutput) -> Vec<Check> {
             .iter()
             .filter(|x| x.t >= w.to_s - k.estimate_window_s && x.t < w.to_s)
             .collect();
-        let along = late
-            .iter()
-            .map(|x| x.diagnostics.delta_l_hat.dot(&dir))
-            .sum::<f64>()
-            / late.len().max(1) as f64;
+        let along =
+            late.iter().map(|x| delta_l_hat(x).dot(&dir)).sum::<f64>() / late.len().max(1) as f64;
         c.push(Check {
             kind: CheckKind::WindSign,
             name: format!(
@@ -163,6 +160,14 @@ fn checks(s: &Scenario, out: &RunOutput) -> Vec<Check> {
         });
     }
     c
+}
+
+/// A sample's `Δ̂_L` [m/s²]; NaN for a law without the load UDE (its estimate checks fail).
+fn delta_l_hat(x: &crate::runner::Sample) -> Vector3<f64> {
+    x.diagnostics
+        .law
+        .delta_l_hat()
+        .unwrap_or_else(|| Vector3::repeat(f64::NAN))
 }
 
 /// The estimates are truthful: over the last [`Criteria::estimate_window_s`] (10 s) of each phase
@@ -212,10 +217,10 @@ fn estimate_checks(s: &Scenario, out: &RunOutput) -> Vec<Check> {
     phases
         .into_iter()
         .map(|(what, start, end)| {
-            let estimate = mean(end - window, end, &|x| x.diagnostics.delta_l_hat);
+            let estimate = mean(end - window, end, &delta_l_hat);
             let truth = mean(end - window, end, &|x| x.delta_l_external);
             let (baseline, relative_to) = if calm(start - calm_for, start) {
-                let b = mean(start - calm_for, start, &|x| x.diagnostics.delta_l_hat);
+                let b = mean(start - calm_for, start, &delta_l_hat);
                 (
                     b,
                     format!(", relative to the calm {}-{start} s", start - calm_for),

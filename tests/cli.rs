@@ -117,3 +117,42 @@ fn plot_replots_a_saved_run() {
     let out = qsls(&["plot", "/no/such/run"]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn list_into_a_closed_pipe_ends_quietly() {
+    // the reader is gone before qsls writes (as with `qsls list | head -0`)
+    let mut child = Command::new(env!("CARGO_BIN_EXE_qsls"))
+        .arg("list")
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "status {:?}: {err}", out.status);
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn absurd_and_negative_parameters_are_refused_with_their_admissible_range() {
+    for (set, needle) in [
+        (
+            "plant.model.ell=1e9",
+            "plant.model: ell = 1000000000 is outside its admissible range (0, 100] m",
+        ),
+        (
+            "controller.model.m_l=-1",
+            "controller.model: m_l = -1 is outside its admissible range (0, 1000] kg",
+        ),
+        (
+            "controller.gains.k_l=1e9",
+            "controller.gains: gain k_l = 1000000000 is outside its admissible range [0, 10000] 1/s",
+        ),
+    ] {
+        let out = qsls(&["run", "hover", "--set", set]);
+        assert_eq!(out.status.code(), Some(2), "{set}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(needle), "{set}: {err}");
+    }
+}

@@ -31,17 +31,18 @@ fn under_a_constant_force_the_estimate_equals_the_lumped_disturbance_and_n_equal
     assert!(!out.summary.diverged);
     let s = settled(&out);
     let d = &s.diagnostics;
+    let u = d.law.ude().expect("the UDE law's terms");
     let truth = s.delta_l_external;
-    let rel = (d.delta_l_hat - truth).norm() / truth.norm();
+    let rel = (u.delta_l_hat - truth).norm() / truth.norm();
     // and along the force, against d_L/m_L itself (0.03 N on 0.05 kg)
-    let along = d.delta_l_hat.x / (0.03 / 0.05);
-    let r = s.diagnostics.r_d + s.diagnostics.e_r;
-    let (a_n, a_r) = (angle_deg(&d.n, &d.n_d), angle_deg(&r, &d.r_d));
+    let along = u.delta_l_hat.x / (0.03 / 0.05);
+    let r = u.r_d + u.e_r;
+    let (a_n, a_r) = (angle_deg(&d.n, &d.n_d), angle_deg(&r, &u.r_d));
     eprintln!(
         "Delta_L-hat {:?}, lumped {:?} ({:.3e} relative), x against d_L/m_L {along:.5}; angle(n, n_d) {a_n:.2e} deg, angle(r, r_d) {a_r:.2e} deg, load error {:.2e} m",
-        d.delta_l_hat, truth, rel, s.load_error
+        u.delta_l_hat, truth, rel, s.load_error
     );
-    assert!(rel < 0.02, "Delta_L-hat {:?} vs {:?}", d.delta_l_hat, truth);
+    assert!(rel < 0.02, "Delta_L-hat {:?} vs {:?}", u.delta_l_hat, truth);
     assert!((along - 1.0).abs() < 0.02, "{along}");
     assert!(a_n < 0.1, "angle(n, n_d) = {a_n} deg");
     assert!(a_r < 0.1, "angle(r, r_d) = {a_r} deg");
@@ -53,8 +54,9 @@ fn the_disturbance_free_model_settles_with_the_estimate_and_the_cable_off() {
     let out = run("hover-force", &["controller.kind=\"ude-disturbance-free\""]);
     let s = settled(&out);
     let d = &s.diagnostics;
-    // design.md §9 measured Δ̂_L ≈ 12.5 x d_L/m_L and 35° between n and n_d
-    assert!(d.delta_l_hat.x / 0.6 > 10.0, "{:?}", d.delta_l_hat);
+    let delta_l_hat = d.law.delta_l_hat().expect("the UDE law estimates");
+    // docs/control-law.md: Δ̂_L ≈ 12.5 x d_L/m_L and 35° between n and n_d
+    assert!(delta_l_hat.x / 0.6 > 10.0, "{delta_l_hat:?}");
     assert!(angle_deg(&d.n, &d.n_d) > 30.0);
 }
 

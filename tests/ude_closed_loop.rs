@@ -42,13 +42,14 @@ fn load_ude_tracks_the_filtered_lumped_disturbance_of_constant_forces() {
         let out = ctl
             .update(t, &plant.measurement(), &traj.sample(t))
             .unwrap();
+        let u = *out.diagnostics.law.ude().expect("the UDE law's terms");
         if t > 5.0 {
-            worst_late = worst_late.max((out.diagnostics.delta_l_hat - z).norm());
+            worst_late = worst_late.max((u.delta_l_hat - z).norm());
         }
-        last = (out.diagnostics.delta_l_hat, z);
+        last = (u.delta_l_hat, z);
         let thrust = out.command.thrust;
         let acc0 = load_acceleration(&plant, thrust, &forces);
-        let a0 = out.diagnostics.f_xd / params.m_l + e3() * params.g;
+        let a0 = u.f_xd / params.m_l + e3() * params.g;
         plant.advance(&out.command, &forces, h);
         let acc1 = load_acceleration(&plant, thrust, &forces);
         let e = (-k_l * h).exp();

@@ -62,6 +62,11 @@ fn validation_holds_the_papers_experimental_results_and_comparison_and_writes_th
         for (k, s) in &r.compare {
             assert_eq!(s.controller, k.name());
         }
+        // every law is a column: the row's own and its baselines are LawKind::ALL
+        let mut all: Vec<&str> = vec![r.summary.controller.as_str()];
+        all.extend(kinds.iter().copied());
+        let every: Vec<&str> = LawKind::ALL.iter().map(|k| k.name()).collect();
+        assert_eq!(all, every, "validate --compare must fly every law");
     }
     // (the same law with the other derivative model is not one of the paper's baselines: it
     // does better here, see the README)

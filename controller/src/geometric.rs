@@ -34,7 +34,8 @@ use crate::params::ModelParams;
 use crate::state::{StateReader, StateWriter};
 use crate::trajectory::TrajectoryPoint;
 use crate::types::{
-    Command, ControlError, ControlOutput, Controller, Diagnostics, Measurement, check_inputs,
+    Command, ControlError, ControlOutput, Controller, Diagnostics, GeometricTerms, LawTerms,
+    Measurement, check_inputs,
 };
 use crate::ude::cable_state;
 use nalgebra::{Matrix3, Vector3};
@@ -268,17 +269,15 @@ impl GeometricController {
                 n,
                 omega,
                 n_d: -q_c,
-                e_omega: e_q_dot,
-                e_r: r_axis - r_c,
-                // No estimators in this law.
-                delta_l_hat: Vector3::zeros(),
-                delta_c_hat: Vector3::zeros(),
-                // The load loop's force A, and its part along the cable (the tension it asks).
-                f_xd: a,
-                t_x: -a.dot(&q),
-                tau_x: -f_pd,
-                f_x: f,
-                r_d: r_c,
+                law: LawTerms::Geometric(GeometricTerms {
+                    load_force: a,
+                    tension_demand: -a.dot(&q),
+                    e_q,
+                    e_q_dot,
+                    thrust_vector: f,
+                    r_c,
+                    e_rot: e_r,
+                }),
             },
         })
     }

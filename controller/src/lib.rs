@@ -34,5 +34,8 @@ pub use law::{LawKind, LawSpec};
 pub use params::{CableFeedforward, DerivativeModel, Gains, LawOptions, ModelParams, UdeParams};
 pub use trajectory::{Trajectory, TrajectoryPoint};
 pub use trajectory_spec::{TrajectoryKind, TrajectorySpec};
-pub use types::{Command, ControlError, ControlOutput, Controller, Diagnostics, Measurement};
+pub use types::{
+    Command, ControlError, ControlOutput, Controller, Diagnostics, GeometricTerms, LawTerms,
+    Measurement, UdeTerms,
+};
 pub use ude::UdeController;

@@ -49,7 +49,8 @@ pub struct Command {
     pub body_rates: Vector3<f64>,
 }
 
-/// Internal signals of the UDE law, for logging and plots.
+/// Internal signals of a law, for logging and plots: a core every law computes, and the terms
+/// of the law that ran ([`LawTerms`]), each named after what that law really computes.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct Diagnostics {
     /// Load position error `e_p = p_L - p_d` [m].
@@ -60,13 +61,55 @@ pub struct Diagnostics {
     pub n: Vector3<f64>,
     /// Measured cable angular velocity `ω` [rad/s].
     pub omega: Vector3<f64>,
-    /// Desired cable direction `n_d = F_xd/‖F_xd‖`.
+    /// The cable direction the law steers to (load to quadrotor).
     pub n_d: Vector3<f64>,
+    /// The law's own terms.
+    pub law: LawTerms,
+}
+
+/// The terms of the law that ran.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LawTerms {
+    Ude(UdeTerms),
+    Geometric(GeometricTerms),
+}
+
+impl Default for LawTerms {
+    fn default() -> Self {
+        LawTerms::Ude(UdeTerms::default())
+    }
+}
+
+impl LawTerms {
+    /// The cable tension the law asks for [N]: `T_x = nᵀF_xd` (10) for the UDE law, `-Aᵀq` for
+    /// the geometric law.
+    pub fn tension_demand(&self) -> f64 {
+        match self {
+            LawTerms::Ude(u) => u.t_x,
+            LawTerms::Geometric(g) => g.tension_demand,
+        }
+    }
+    /// The UDE law's terms, if it was the UDE law.
+    pub fn ude(&self) -> Option<&UdeTerms> {
+        match self {
+            LawTerms::Ude(u) => Some(u),
+            LawTerms::Geometric(_) => None,
+        }
+    }
+    /// The load UDE's estimate `Δ̂_L` [m/s²], for the laws that estimate it.
+    pub fn delta_l_hat(&self) -> Option<Vector3<f64>> {
+        self.ude().map(|u| u.delta_l_hat)
+    }
+}
+
+/// The UDE law's terms (docs/control-law.md; the paper's eqs (10)-(21)).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct UdeTerms {
     /// Cable rate error `e_ω = S(n)(ω - ω_d)` [rad/s].
     pub e_omega: Vector3<f64>,
     /// Thrust direction error `e_r = r - r_d`.
     pub e_r: Vector3<f64>,
-    /// Load UDE estimate `Δ̂_L` [m/s²].
+    /// Load UDE estimate `Δ̂_L` [m/s²], eq (14).
     pub delta_l_hat: Vector3<f64>,
     /// Cable UDE estimate `Δ̂_C` [rad/s²].
     pub delta_c_hat: Vector3<f64>,
@@ -80,6 +123,25 @@ pub struct Diagnostics {
     pub f_x: Vector3<f64>,
     /// Desired thrust axis `r_d = -F_x/‖F_x‖`.
     pub r_d: Vector3<f64>,
+}
+
+/// The geometric law's terms ([SLK13], `controller::geometric`). `q = -n` is its cable
+/// direction, quadrotor to load.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct GeometricTerms {
+    /// The load loop's force `A` ([SLK13] (27)) [N].
+    pub load_force: Vector3<f64>,
+    /// Its part along the cable, the tension the law asks: `-Aᵀq` [N].
+    pub tension_demand: f64,
+    /// Cable direction error `e_q = S(q)² q_c` and its rate error `e_q̇` [1/s].
+    pub e_q: Vector3<f64>,
+    pub e_q_dot: Vector3<f64>,
+    /// The cable loop's thrust vector `F = F_n - F_pd - F_ff` [N].
+    pub thrust_vector: Vector3<f64>,
+    /// Desired thrust axis `r_c = -F/‖F‖`.
+    pub r_c: Vector3<f64>,
+    /// Attitude error `e_R = ½ (R_cᵀR - RᵀR_c)^∨`.
+    pub e_rot: Vector3<f64>,
 }
 
 /// One controller update's result.

@@ -25,7 +25,8 @@ use crate::params::{CableFeedforward, DerivativeModel, Gains, ModelParams, UdePa
 use crate::state::{StateReader, StateWriter};
 use crate::trajectory::TrajectoryPoint;
 use crate::types::{
-    Command, ControlError, ControlOutput, Controller, Diagnostics, Measurement, check_inputs,
+    Command, ControlError, ControlOutput, Controller, Diagnostics, LawTerms, Measurement, UdeTerms,
+    check_inputs,
 };
 use nalgebra::{Matrix3, Vector3};
 
@@ -725,15 +726,17 @@ impl Controller for UdeController {
             n,
             omega,
             n_d: law.n_d.value(),
-            e_omega: law.e_omega.value(),
-            e_r: r - law.r_d.value(),
-            delta_l_hat: law.delta_l.value(),
-            delta_c_hat: law.delta_c.value(),
-            f_xd: law.f_xd.value(),
-            t_x: law.t_x.value(),
-            tau_x,
-            f_x: law.f_x.value(),
-            r_d: law.r_d.value(),
+            law: LawTerms::Ude(UdeTerms {
+                e_omega: law.e_omega.value(),
+                e_r: r - law.r_d.value(),
+                delta_l_hat: law.delta_l.value(),
+                delta_c_hat: law.delta_c.value(),
+                f_xd: law.f_xd.value(),
+                t_x: law.t_x.value(),
+                tau_x,
+                f_x: law.f_x.value(),
+                r_d: law.r_d.value(),
+            }),
         };
         Ok(ControlOutput {
             command,

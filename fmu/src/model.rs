@@ -291,10 +291,12 @@ impl Model {
         self.put3(ix.body_rates, out.command.body_rates);
         self.put3(ix.e_p, d.e_p);
         self.values[ix.e_p_norm] = d.e_p.norm();
-        self.put3(ix.delta_l_hat, d.delta_l_hat);
-        self.put3(ix.delta_c_hat, d.delta_c_hat);
+        // the UDE estimates; 0 under the geometric law, which has no estimator
+        let ude = d.law.ude().copied().unwrap_or_default();
+        self.put3(ix.delta_l_hat, ude.delta_l_hat);
+        self.put3(ix.delta_c_hat, ude.delta_c_hat);
         self.put3(ix.n_d, d.n_d);
-        self.values[ix.t_x] = d.t_x;
+        self.values[ix.t_x] = d.law.tension_demand();
         let p = feasibility_p(&reference, &self.spec.model);
         self.values[ix.max_feasibility_p] = self.values[ix.max_feasibility_p].max(p);
         self.values[ix.samples] += 1.0;

@@ -454,7 +454,7 @@ fn build() -> Variables {
         Discrete,
         "m/s2",
         [0.0; 3],
-        "Load UDE estimate of Delta_L, eq (14)",
+        "Load UDE estimate of Delta_L, eq (14) (the UDE laws; 0 under the geometric law, which has no estimator)",
     );
     let delta_c_hat = b.vec(
         "diagnostics.delta_c_hat",
@@ -462,7 +462,7 @@ fn build() -> Variables {
         Discrete,
         "rad/s2",
         [0.0; 3],
-        "Cable UDE estimate of Delta_C",
+        "Cable UDE estimate of Delta_C (the UDE laws; 0 under the geometric law)",
     );
     let n_d = b.vec(
         "diagnostics.n_d",
@@ -470,7 +470,7 @@ fn build() -> Variables {
         Discrete,
         "",
         [0.0, 0.0, -1.0],
-        "Desired cable direction n_d = F_xd/|F_xd|",
+        "Desired cable direction: n_d = F_xd/|F_xd| under the UDE laws, -q_c under the geometric law",
     );
     let t_x = b.real(
         "diagnostics.t_x",
@@ -479,7 +479,7 @@ fn build() -> Variables {
         "N",
         0.0,
         Bound::FINITE,
-        "Desired cable tension T_x = n'F_xd, eq (10)",
+        "Cable tension the law asks: T_x = n'F_xd, eq (10), under the UDE laws; -A'q under the geometric law",
     );
     let max_feasibility_p = b.real("diagnostics.max_feasibility_p", Output, Discrete, "", 0.0, Bound::FINITE, "Largest P(t) of Definition 1 over the reference so far (believed parameters; must stay < 1)");
     let samples = b.push(Variable {

@@ -2,7 +2,7 @@
 //! `make test` builds it first; so does `cargo build --release -p qsls-fmu`.
 
 use controller::{
-    Choice, Controller, DerivativeModel, GeometricController, GeometricParams, LawKind,
+    Choice, Controller, DerivativeModel, GeometricController, GeometricParams, LawKind, LawSpec,
     ModelParams, UdeController, UdeParams,
 };
 use qsls::disturbance::{DisturbanceConfig, Disturbances};
@@ -167,6 +167,24 @@ fn geometric_law_through_the_c_abi_is_bit_identical_to_the_in_process_controller
         &mut GeometricController::new(GeometricParams::default()),
         0.05,
     );
+}
+
+/// Every law, chosen through the FMU by its `controller.law` enumeration value, flies the
+/// `sim-lissajous-nodist` closed loop (Lissajous at 0.5 m/s, the paper's initial state, no
+/// Brownian forces) bit-identically to [`LawSpec::build`] in process: a new law cannot be
+/// half-added to the FMU. (2 s: `ude-paper` diverges after about 3 s.)
+#[test]
+fn every_law_by_its_enumeration_value_is_bit_identical_to_its_law_spec_in_process() {
+    for &kind in LawKind::ALL {
+        let mut ctl = LawSpec::of(kind).build();
+        closed_loop_matches_in_process_with(
+            &[(vr("controller.law"), item(kind))],
+            ctl.as_mut(),
+            false,
+            None,
+            2000,
+        );
+    }
 }
 
 /// The UDE law with the derivative model `options.derivatives = value`, in process.
