@@ -7,6 +7,8 @@
 //! variance 1e-3 per 1 ms sample). Between samples the filter is solved exactly.
 
 use crate::plant::ExternalForces;
+use controller::field;
+use controller::fields::{Bound, Field, check_fields};
 use nalgebra::Vector3;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -92,19 +94,40 @@ impl Default for DisturbanceConfig {
 }
 
 impl DisturbanceConfig {
+    /// Its real parameters, with units and admissible ranges.
+    pub const FIELDS: [Field<DisturbanceConfig>; 4] = [
+        field!(
+            DisturbanceConfig,
+            sample_time_s,
+            "s",
+            Bound::positive(1e3),
+            "Sample time of the Brownian disturbance"
+        ),
+        field!(
+            DisturbanceConfig,
+            noise_power,
+            "",
+            Bound::non_negative(1e6),
+            "Noise power of the Brownian disturbance"
+        ),
+        field!(
+            DisturbanceConfig,
+            drag_load_kg_m,
+            "kg/m",
+            Bound::non_negative(1e3),
+            "Quadratic drag coefficient of the load"
+        ),
+        field!(
+            DisturbanceConfig,
+            drag_quad_kg_m,
+            "kg/m",
+            Bound::non_negative(1e3),
+            "Quadratic drag coefficient of the quadrotor"
+        ),
+    ];
+
     pub fn validate(&self) -> Result<(), String> {
-        if !(self.sample_time_s.is_finite() && self.sample_time_s > 0.0) {
-            return Err(format!(
-                "disturbance.sample_time_s must be positive, got {}",
-                self.sample_time_s
-            ));
-        }
-        if !(self.noise_power.is_finite() && self.noise_power >= 0.0) {
-            return Err(format!(
-                "disturbance.noise_power must be non-negative, got {}",
-                self.noise_power
-            ));
-        }
+        check_fields("disturbance.", &Self::FIELDS, self)?;
         let vectors = [
             ("rate", self.rate),
             ("a_load", self.a_load),
@@ -133,11 +156,6 @@ impl DisturbanceConfig {
                     "disturbance.wind[{i}] must be finite with from_s <= to_s"
                 ));
             }
-        }
-        if !(self.drag_load_kg_m >= 0.0 && self.drag_quad_kg_m >= 0.0) {
-            return Err(
-                "disturbance.drag_load_kg_m and drag_quad_kg_m must be non-negative".into(),
-            );
         }
         for (i, imp) in self.impulses.iter().enumerate() {
             if !imp.t_s.is_finite() || imp.impulse_ns.iter().any(|x| !x.is_finite()) {

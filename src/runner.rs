@@ -138,87 +138,36 @@ pub struct ClosedLoop<'a> {
 }
 
 impl ClosedLoop<'_> {
-    /// Run to the end or to divergence.
-    pub fn run(self) -> RunOutput {
+    /// Run to the end or to divergence: at each control sample, measure, update the controller,
+    /// log, and step the plant over the control period.
+    pub fn run(mut self) -> RunOutput {
         let start = Instant::now();
         let cfg = self.config;
         // the one place that decides how many plant steps make a control period
         let substeps = (cfg.control_period_s / self.plant.timestep())
             .round()
             .max(1.0) as usize;
-        let mut last_tension = f64::NAN;
         let n_steps = (cfg.duration_s / cfg.control_period_s).round() as usize;
         let mut samples = Vec::with_capacity(n_steps + 1);
         let mut diverged: Option<(f64, String)> = None;
+        let mut last_tension = f64::NAN;
         for i in 0..=n_steps {
             let t = i as f64 * cfg.control_period_s;
-            let m = self.plant.measurement();
-            if let Some(field) = m.first_non_finite() {
-                diverged = Some((t, format!("plant state not finite ({field})")));
-                break;
-            }
-            let reference = self.trajectory.sample(t);
-            let seen = self.sensor.measure(t, &m);
-            let out = match self.controller.update(t, &seen, &reference) {
-                Ok(out) => out,
-                Err(e) => {
-                    diverged = Some((t, format!("controller: {e}")));
+            let (command, mut sample) = match self.control_sample(t) {
+                Ok(x) => x,
+                Err(why) => {
+                    diverged = Some((t, why));
                     break;
                 }
             };
-            let d = &out.diagnostics;
-            let p_q_desired = reference.p[0] + d.n_d * self.believed_ell;
-            let mut sample = Sample {
-                t,
-                p_d: reference.p[0],
-                v_d: reference.p[1],
-                p_l: m.load_position,
-                p_q: m.quad_position,
-                v_l: m.load_velocity,
-                p_q_desired,
-                load_error: (m.load_position - reference.p[0]).norm(),
-                quad_error: (m.quad_position - p_q_desired).norm(),
-                cable_angle_deg: (-d.n.z).clamp(-1.0, 1.0).acos().to_degrees(),
-                cable_rate_deg_s: d.omega.norm().to_degrees(),
-                tension: f64::INFINITY,
-                feasibility_p: feasibility_p(&reference, &self.true_model),
-                command: out.command,
-                diagnostics: *d,
-                forces: ExternalForces::default(),
-                delta_l_external: Vector3::zeros(),
-                delta_c_external: Vector3::zeros(),
-            };
             if sample.load_error > cfg.divergence_bound_m {
-                diverged = Some((
-                    t,
-                    format!("load error {:.3} m above the bound", sample.load_error),
-                ));
+                let why = format!("load error {:.3} m above the bound", sample.load_error);
+                diverged = Some((t, why));
                 samples.push(sample);
                 break;
             }
             if i < n_steps {
-                // the cable direction at the start of the step: the state just measured
-                let sample_n = (m.quad_position - m.load_position).normalize();
-                for k in 0..substeps {
-                    let ts = t + k as f64 * cfg.plant_dt_s;
-                    let mut forces = self.disturbances.forces(ts, cfg.plant_dt_s);
-                    // wind drag needs the velocities now; ask the plant only while wind blows
-                    if self.disturbances.wind_at(ts) != Vector3::zeros() {
-                        let now = self.plant.measurement();
-                        let (drag_l, drag_q) =
-                            self.disturbances
-                                .drag(ts, &now.load_velocity, &now.quad_velocity);
-                        forces.load += drag_l;
-                        forces.quad += drag_q;
-                    }
-                    // the mean over the control step (an impulse inside it shows up)
-                    sample.forces.load += forces.load / substeps as f64;
-                    sample.forces.quad += forces.quad / substeps as f64;
-                    last_tension = self.plant.step(&out.command, &forces).tension;
-                    sample.tension = sample.tension.min(last_tension);
-                }
-                (sample.delta_l_external, sample.delta_c_external) =
-                    external_lumped(&sample.forces, &sample_n, &self.true_model);
+                last_tension = self.fly_control_period(t, substeps, &command, &mut sample);
             } else {
                 sample.tension = last_tension;
             }
@@ -232,6 +181,82 @@ impl ClosedLoop<'_> {
             start.elapsed().as_secs_f64(),
         );
         RunOutput { samples, summary }
+    }
+
+    /// The controller's command at `t` and the log sample of that instant (its tension and
+    /// forces are filled in by [`ClosedLoop::fly_control_period`]); an error says why the run
+    /// stops here.
+    fn control_sample(&mut self, t: f64) -> Result<(Command, Sample), String> {
+        let m = self.plant.measurement();
+        if let Some(field) = m.first_non_finite() {
+            return Err(format!("plant state not finite ({field})"));
+        }
+        let reference = self.trajectory.sample(t);
+        let seen = self.sensor.measure(t, &m);
+        let out = self
+            .controller
+            .update(t, &seen, &reference)
+            .map_err(|e| format!("controller: {e}"))?;
+        let d = &out.diagnostics;
+        let p_q_desired = reference.p[0] + d.n_d * self.believed_ell;
+        let sample = Sample {
+            t,
+            p_d: reference.p[0],
+            v_d: reference.p[1],
+            p_l: m.load_position,
+            p_q: m.quad_position,
+            v_l: m.load_velocity,
+            p_q_desired,
+            load_error: (m.load_position - reference.p[0]).norm(),
+            quad_error: (m.quad_position - p_q_desired).norm(),
+            cable_angle_deg: (-d.n.z).clamp(-1.0, 1.0).acos().to_degrees(),
+            cable_rate_deg_s: d.omega.norm().to_degrees(),
+            tension: f64::INFINITY,
+            feasibility_p: feasibility_p(&reference, &self.true_model),
+            command: out.command,
+            diagnostics: *d,
+            forces: ExternalForces::default(),
+            delta_l_external: Vector3::zeros(),
+            delta_c_external: Vector3::zeros(),
+        };
+        Ok((out.command, sample))
+    }
+
+    /// Hold `command` over `substeps` plant steps from `t`, with the disturbances; log the
+    /// lowest tension, the mean forces and their lumped parts into `sample`. Returns the
+    /// tension of the last step.
+    fn fly_control_period(
+        &mut self,
+        t: f64,
+        substeps: usize,
+        command: &Command,
+        sample: &mut Sample,
+    ) -> f64 {
+        let dt = self.plant.timestep();
+        // the cable direction at the start of the step: the state just measured
+        let sample_n = (sample.p_q - sample.p_l).normalize();
+        let mut last_tension = f64::NAN;
+        for k in 0..substeps {
+            let ts = t + k as f64 * dt;
+            let mut forces = self.disturbances.forces(ts, dt);
+            // wind drag needs the velocities now; ask the plant only while wind blows
+            if self.disturbances.wind_at(ts) != Vector3::zeros() {
+                let now = self.plant.measurement();
+                let (drag_l, drag_q) =
+                    self.disturbances
+                        .drag(ts, &now.load_velocity, &now.quad_velocity);
+                forces.load += drag_l;
+                forces.quad += drag_q;
+            }
+            // the mean over the control step (an impulse inside it shows up)
+            sample.forces.load += forces.load / substeps as f64;
+            sample.forces.quad += forces.quad / substeps as f64;
+            last_tension = self.plant.step(command, &forces).tension;
+            sample.tension = sample.tension.min(last_tension);
+        }
+        (sample.delta_l_external, sample.delta_c_external) =
+            external_lumped(&sample.forces, &sample_n, &self.true_model);
+        last_tension
     }
 }
 

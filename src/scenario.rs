@@ -7,6 +7,7 @@ use crate::plant::analytic::{InitialState, PaperPlant};
 use crate::plant::rigid::RigidPlant;
 use crate::runner::{ClosedLoop, RunConfig, RunLabels, RunOutput};
 use crate::sensing::{SensingConfig, Sensor};
+use controller::fields::Bound;
 use controller::math::exp_so3;
 use controller::{Choice, LawKind, LawSpec, ModelParams, TrajectorySpec};
 use mujoco_plant::{Airframe, RateLoopParams, RigidState, VehicleParams};
@@ -207,11 +208,7 @@ impl Criteria {
             ("estimate_tolerance", c.estimate_tolerance),
             ("calm_s", c.calm_s),
         ] {
-            controller::fields::Bound::positive(f64::INFINITY).check(
-                &format!("criteria.{name}"),
-                "",
-                v,
-            )?;
+            Bound::positive(f64::INFINITY).check(&format!("criteria.{name}"), "", v)?;
         }
         Ok(())
     }
@@ -347,16 +344,13 @@ pub fn apply_set(root: &mut Value, set: &str) -> Result<(), String> {
 impl Scenario {
     /// Checks the values serde cannot: each error names the field.
     pub fn validate(&self) -> Result<(), String> {
-        let positive = [
+        for (name, v) in [
             ("duration_s", self.duration_s),
             ("control_period_s", self.control_period_s),
             ("plant_dt_s", self.plant_dt_s),
             ("divergence_bound_m", self.divergence_bound_m),
-        ];
-        for (name, v) in positive {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(format!("{name} must be finite and positive, got {v}"));
-            }
+        ] {
+            Bound::positive(f64::INFINITY).check(name, "", v)?;
         }
         let ratio = self.control_period_s / self.plant_dt_s;
         if (ratio - ratio.round()).abs() > 1e-9 || ratio.round() < 1.0 {
@@ -376,6 +370,14 @@ impl Scenario {
             .model
             .validate()
             .map_err(|e| format!("plant.model: {e}"))?;
+        self.plant
+            .airframe
+            .validate()
+            .map_err(|e| format!("plant.{e}"))?;
+        self.plant
+            .rate_loop
+            .validate()
+            .map_err(|e| format!("plant.{e}"))?;
         self.controller
             .validate()
             .map_err(|e| format!("controller.{e}"))?;

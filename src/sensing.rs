@@ -8,6 +8,8 @@
 //! (`v̂ ← v̂ + α (Δp/Δt − v̂)`, `α = 1 − e^{-2π f_c Δt}`). The true velocity seeds the filter.
 
 use controller::Measurement;
+use controller::field;
+use controller::fields::{Bound, Field, check_fields};
 use controller::math::exp_so3;
 use nalgebra::Vector3;
 use rand::SeedableRng;
@@ -44,24 +46,33 @@ impl Default for SensingConfig {
 }
 
 impl SensingConfig {
+    /// Its real parameters, with units and admissible ranges.
+    pub const FIELDS: [Field<SensingConfig>; 3] = [
+        field!(
+            SensingConfig,
+            position_noise_m,
+            "m",
+            Bound::non_negative(1.0),
+            "Position noise, standard deviation per axis"
+        ),
+        field!(
+            SensingConfig,
+            attitude_noise_rad,
+            "rad",
+            Bound::non_negative(1.0),
+            "Attitude noise, standard deviation per axis"
+        ),
+        field!(
+            SensingConfig,
+            velocity_cutoff_hz,
+            "Hz",
+            Bound::positive(1e6),
+            "Cut-off of the velocity filter"
+        ),
+    ];
+
     pub fn validate(&self) -> Result<(), String> {
-        for (name, v) in [
-            ("position_noise_m", self.position_noise_m),
-            ("attitude_noise_rad", self.attitude_noise_rad),
-        ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(format!(
-                    "sensing.{name} must be finite and non-negative, got {v}"
-                ));
-            }
-        }
-        if !(self.velocity_cutoff_hz.is_finite() && self.velocity_cutoff_hz > 0.0) {
-            return Err(format!(
-                "sensing.velocity_cutoff_hz must be positive, got {}",
-                self.velocity_cutoff_hz
-            ));
-        }
-        Ok(())
+        check_fields("sensing.", &Self::FIELDS, self)
     }
 }
 

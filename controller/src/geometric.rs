@@ -29,7 +29,7 @@
 use crate::field;
 use crate::fields::{Bound, Field, check_fields};
 use crate::jet::VJet;
-use crate::math::e3;
+use crate::math::{cable_state, e3, vee};
 use crate::params::ModelParams;
 use crate::state::{StateReader, StateWriter};
 use crate::trajectory::TrajectoryPoint;
@@ -37,7 +37,6 @@ use crate::types::{
     Command, ControlError, ControlOutput, Controller, Diagnostics, GeometricTerms, LawTerms,
     Measurement, check_inputs,
 };
-use crate::ude::cable_state;
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -185,7 +184,7 @@ fn desired_attitude(
     let rc = Matrix3::from_columns(&[b1.value(), b2.value(), b3.value()]);
     let rc_dot = Matrix3::from_columns(&[b1.deriv(1), b2.deriv(1), b3.deriv(1)]);
     let w = rc.transpose() * rc_dot;
-    Ok((rc, Vector3::new(w[(2, 1)], w[(0, 2)], w[(1, 0)])))
+    Ok((rc, vee(&w)))
 }
 
 /// The geometric controller of [SLK13] (module docs). Stateless between updates.
@@ -250,7 +249,7 @@ impl GeometricController {
         let (rc, omega_c) = desired_attitude(&b3, self.params.yaw_d)?;
         let rt = m.attitude.transpose();
         let e = rc.transpose() * m.attitude - rt * rc;
-        let e_r = Vector3::new(e[(2, 1)], e[(0, 2)], e[(1, 0)]) * 0.5;
+        let e_r = vee(&e) * 0.5;
         let body_rates = rt * rc * omega_c - e_r * k.k_r;
         let r_axis = m.attitude * e3();
         let command = Command {

@@ -3,6 +3,7 @@
 //! Frame convention everywhere in this crate: the paper's inertial frame {I}, with
 //! `e3 = [0, 0, 1]` pointing **down**; gravity is `+g e3`.
 
+use crate::types::{ControlError, Measurement};
 use nalgebra::{Matrix3, Vector3};
 
 /// `e3 = [0, 0, 1]`, the inertial "down" axis (and the body z axis in {B}).
@@ -62,10 +63,52 @@ pub fn orthonormalize(m: &Matrix3<f64>) -> Matrix3<f64> {
     r
 }
 
+/// `vee`: the vector of a skew-symmetric matrix, `S(a)^∨ = a` (the inverse of [`skew`]); of
+/// any matrix, `(m₂₁, m₀₂, m₁₀)`.
+pub fn vee(m: &Matrix3<f64>) -> Vector3<f64> {
+    Vector3::new(m[(2, 1)], m[(0, 2)], m[(1, 0)])
+}
+
+/// One Newton-Schulz step towards SO(3), `R (3I - RᵀR)/2`: removes the round-off of a product of
+/// rotations (quadratic convergence, for an `R` already orthonormal to round-off; far from SO(3)
+/// use [`orthonormalize`]).
+pub fn renormalize(r: &Matrix3<f64>) -> Matrix3<f64> {
+    r * (Matrix3::identity() * 3.0 - r.transpose() * r) * 0.5
+}
+
+/// Cable direction and angular velocity from measured positions and velocities, eq (2),
+/// normalised by the measured distance (so a wrongly believed `ℓ` does not bend `n` off S²):
+/// `n = (p_Q - p_L)/‖p_Q - p_L‖`, `ω = d × ḋ/‖d‖²` with `d = p_Q - p_L`.
+pub fn cable_state(m: &Measurement) -> Result<(Vector3<f64>, Vector3<f64>), ControlError> {
+    let d = m.quad_position - m.load_position;
+    let len2 = d.norm_squared();
+    if !(len2 > 1e-12) {
+        return Err(ControlError::CableDegenerate);
+    }
+    let n = d / len2.sqrt();
+    let omega = d.cross(&(m.quad_velocity - m.load_velocity)) / len2;
+    Ok((n, omega))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+
+    #[test]
+    fn vee_inverts_skew() {
+        let a = Vector3::new(0.3, -1.2, 2.5);
+        assert_eq!(vee(&skew(&a)), a);
+    }
+
+    #[test]
+    fn renormalize_leaves_a_rotation_and_pulls_a_perturbed_one_back() {
+        let r = exp_so3(&Vector3::new(0.4, -0.2, 1.1));
+        assert!((renormalize(&r) - r).norm() < 1e-15);
+        let off = r * 1.0001;
+        let back = renormalize(&off);
+        assert!((back.transpose() * back - Matrix3::identity()).norm() < 1e-7);
+    }
 
     #[test]
     fn skew_is_the_cross_product() {

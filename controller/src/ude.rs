@@ -20,7 +20,7 @@
 //! exact; none is estimated.
 
 use crate::jet::{Jet, VJet};
-use crate::math::{e3, project_out, wrap_angle, yaw_of};
+use crate::math::{cable_state, e3, project_out, wrap_angle, yaw_of};
 use crate::params::{CableFeedforward, DerivativeModel, Gains, ModelParams, UdeParams};
 use crate::state::{StateReader, StateWriter};
 use crate::trajectory::TrajectoryPoint;
@@ -336,19 +336,6 @@ pub struct UdeController {
     numerical: Option<NumericalDerivatives>,
 }
 
-/// Cable direction and angular velocity from measured positions and velocities, eq (2),
-/// normalised by the measured distance (so a wrongly believed `ℓ` does not bend `n` off S²).
-pub fn cable_state(m: &Measurement) -> Result<(Vector3<f64>, Vector3<f64>), ControlError> {
-    let d = m.quad_position - m.load_position;
-    let len2 = d.norm_squared();
-    if !(len2 > 1e-12) {
-        return Err(ControlError::CableDegenerate);
-    }
-    let n = d / len2.sqrt();
-    let omega = d.cross(&(m.quad_velocity - m.load_velocity)) / len2;
-    Ok((n, omega))
-}
-
 impl UdeController {
     pub fn new(params: UdeParams) -> Self {
         UdeController {
@@ -654,37 +641,45 @@ impl UdeController {
     }
 }
 
-impl Controller for UdeController {
-    fn update(
-        &mut self,
+/// The steps of [`UdeController::update`], in order.
+impl UdeController {
+    /// The UDE filters advanced to `t` with the new measurements (started at the first update:
+    /// `ϖ_L(0) = -v_L(0)`, `ϖ_C(0) = -S(n(0)) ω(0)`, every estimate zero).
+    fn filters_at(
+        &self,
         t: f64,
-        m: &Measurement,
+        v_l: &Vector3<f64>,
+        y_c: &Vector3<f64>,
+    ) -> Result<UdeFilters, ControlError> {
+        match &self.filters {
+            Some(f) if t < f.t => Err(ControlError::TimeWentBackwards {
+                previous: f.t,
+                now: t,
+            }),
+            Some(f) => Ok(f.advance(t, v_l, y_c, &self.params.gains)),
+            None => Ok(UdeFilters::start(t, v_l, y_c)),
+        }
+    }
+
+    /// The law's jets, along the derivative model the options name, and for `ude-numdiff` the
+    /// differentiator's next state.
+    fn law_at(
+        &self,
+        x: &ModelState,
         reference: &TrajectoryPoint,
-    ) -> Result<ControlOutput, ControlError> {
-        check_inputs(t, m, reference)?;
-        let (n, omega) = cable_state(m)?;
-        let k = self.params.gains;
-        let y_c = n.cross(&omega);
-        let filters = match &self.filters {
-            Some(f) if t < f.t => {
-                return Err(ControlError::TimeWentBackwards {
-                    previous: f.t,
-                    now: t,
-                });
-            }
-            Some(f) => f.advance(t, &m.load_velocity, &y_c, &k),
-            // ϖ_L(0) = -v_L(0), ϖ_C(0) = -S(n(0)) ω(0): every estimate starts at zero.
-            None => UdeFilters::start(t, &m.load_velocity, &y_c),
-        };
-        let x = self.model_state(m, reference, &filters)?;
-        let r = m.attitude * e3();
-        let (law, numerical) = if self.params.options.derivatives == DerivativeModel::Numerical {
-            let (law, nd) = self.evaluate_numerical(&x, reference, t);
+        r: &Vector3<f64>,
+        t: f64,
+    ) -> (LawJets, Option<NumericalDerivatives>) {
+        if self.params.options.derivatives == DerivativeModel::Numerical {
+            let (law, nd) = self.evaluate_numerical(x, reference, t);
             (law, Some(nd))
         } else {
-            (self.evaluate(&x, reference, &r), None)
-        };
-        let command = self.command(&law, &m.attitude);
+            (self.evaluate(x, reference, r), None)
+        }
+    }
+
+    /// An error where the law is undefined (a zero force) or the command not finite.
+    fn check_defined(law: &LawJets, command: &Command) -> Result<(), ControlError> {
         if !(law.f_xd.value().norm() > 0.0) {
             return Err(ControlError::Singular("‖F_xd‖ = 0"));
         }
@@ -694,13 +689,25 @@ impl Controller for UdeController {
         if !(command.thrust.is_finite() && command.body_rates.iter().all(|v| v.is_finite())) {
             return Err(ControlError::Singular("non-finite command"));
         }
-        // The UDEs' model accelerations, held until the next update.
+        Ok(())
+    }
+
+    /// The filters with the UDEs' model accelerations `a` (and, for the two filters of the
+    /// disturbance-aware model, their rates), held until the next update ([`UdeFilters`]).
+    fn hold_model_accelerations(
+        &self,
+        filters: UdeFilters,
+        law: &LawJets,
+        n: &Vector3<f64>,
+        omega: &Vector3<f64>,
+        r: &Vector3<f64>,
+    ) -> UdeFilters {
         let model = &self.params.model;
         let tau_x = law.tau_x.value();
-        let (a_l_att, a_c_att) = attitude_error_terms(&n, &r, &law.f_x.value(), model);
+        let (a_l_att, a_c_att) = attitude_error_terms(n, r, &law.f_x.value(), model);
         let mut next = filters;
         next.a_l = law.f_xd.value() / model.m_l + e3() * model.g;
-        next.a_c = omega.cross(&n).cross(&omega) - project_out(&n, &tau_x);
+        next.a_c = omega.cross(n).cross(omega) - project_out(n, &tau_x);
         next.a_x = n * (law.t_x.value() / model.m_l) + e3() * model.g + a_l_att;
         // Their rates along the model, where a_L and a_C are held: d/dt (T_x n)/m_L and
         // d/dt (S(ṅ)ω - Π(n)τ_x + S(n)a_C). (The ude-numdiff law's jets do not reach them; it
@@ -718,13 +725,16 @@ impl Controller for UdeController {
             finite_or_zero((n * law.t_x.deriv(1) + law.n.deriv(1) * law.t_x.value()) / model.m_l);
         next.a_y_rate = finite_or_zero(a_y_jet.deriv(1));
         next.a_y = next.a_c + n.cross(&a_c_att);
-        self.filters = Some(next);
-        self.numerical = numerical;
-        let diagnostics = Diagnostics {
+        next
+    }
+
+    /// What the update computed, for logs and plots.
+    fn diagnostics(x: &ModelState, law: &LawJets, r: &Vector3<f64>) -> Diagnostics {
+        Diagnostics {
             e_p: x.e_p,
             e_v: x.e_v,
-            n,
-            omega,
+            n: x.n,
+            omega: x.omega,
             n_d: law.n_d.value(),
             law: LawTerms::Ude(UdeTerms {
                 e_omega: law.e_omega.value(),
@@ -733,14 +743,36 @@ impl Controller for UdeController {
                 delta_c_hat: law.delta_c.value(),
                 f_xd: law.f_xd.value(),
                 t_x: law.t_x.value(),
-                tau_x,
+                tau_x: law.tau_x.value(),
                 f_x: law.f_x.value(),
                 r_d: law.r_d.value(),
             }),
-        };
+        }
+    }
+}
+
+impl Controller for UdeController {
+    /// Measure the cable, advance the UDEs, evaluate the law (13)-(21), check it is defined,
+    /// hold the model accelerations for the next step. On error the state is unchanged.
+    fn update(
+        &mut self,
+        t: f64,
+        m: &Measurement,
+        reference: &TrajectoryPoint,
+    ) -> Result<ControlOutput, ControlError> {
+        check_inputs(t, m, reference)?;
+        let (n, omega) = cable_state(m)?;
+        let filters = self.filters_at(t, &m.load_velocity, &n.cross(&omega))?;
+        let x = self.model_state(m, reference, &filters)?;
+        let r = m.attitude * e3();
+        let (law, numerical) = self.law_at(&x, reference, &r, t);
+        let command = self.command(&law, &m.attitude);
+        Self::check_defined(&law, &command)?;
+        self.filters = Some(self.hold_model_accelerations(filters, &law, &n, &omega, &r));
+        self.numerical = numerical;
         Ok(ControlOutput {
             command,
-            diagnostics,
+            diagnostics: Self::diagnostics(&x, &law, &r),
         })
     }
 

@@ -42,6 +42,7 @@ impl MujocoPlant {
         initial: &RigidState,
     ) -> Result<Self, String> {
         params.validate()?;
+        rate_loop.validate()?;
         VehicleParams::check_timestep(timestep)?;
         let model = MjModel::from_xml_string(&model_xml(&params, timestep))
             .map_err(|e| format!("MuJoCo rejected the generated model: {e}"))?;

@@ -4,6 +4,8 @@
 //! forward-right-down.
 
 use controller::ModelParams;
+use controller::field;
+use controller::fields::{Bound, Field, check_fields};
 use controller::math::e3;
 use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
 use serde::{Deserialize, Serialize};
@@ -55,6 +57,80 @@ impl Default for Airframe {
     }
 }
 
+impl Airframe {
+    /// Its scalar parameters, with units and admissible ranges (the arrays `inertia` and
+    /// `tether_offset` have theirs in [`Airframe::validate`]).
+    pub const FIELDS: [Field<Airframe>; 5] = [
+        field!(
+            Airframe,
+            arm_length,
+            "m",
+            Bound::positive(10.0),
+            "Distance of each rotor from the centre of mass"
+        ),
+        field!(
+            Airframe,
+            max_rotor_thrust,
+            "N",
+            Bound::positive(1e4),
+            "Largest thrust of one rotor"
+        ),
+        field!(
+            Airframe,
+            yaw_torque_coefficient,
+            "m",
+            Bound::positive(1.0),
+            "Yaw reaction torque per newton of rotor thrust"
+        ),
+        field!(
+            Airframe,
+            motor_time_constant,
+            "s",
+            Bound::positive(10.0),
+            "First-order motor lag"
+        ),
+        field!(
+            Airframe,
+            cable_stiffness,
+            "N/m",
+            Bound::positive(1e9),
+            "Axial stiffness of the taut cable"
+        ),
+    ];
+    /// Each principal moment of inertia [kg m²].
+    pub const INERTIA: Bound = Bound::positive(1e3);
+    /// Each component of the tether offset [m].
+    pub const TETHER_OFFSET: Bound = Bound {
+        min: -10.0,
+        min_exclusive: false,
+        max: 10.0,
+    };
+
+    /// An error naming the first parameter outside its admissible range.
+    pub fn validate(&self) -> Result<(), String> {
+        check_fields("airframe.", &Self::FIELDS, self)?;
+        for (i, &v) in self.inertia.iter().enumerate() {
+            Self::INERTIA.check(&format!("airframe.inertia[{i}]"), "kg m2", v)?;
+        }
+        for (i, &v) in self.tether_offset.iter().enumerate() {
+            Self::TETHER_OFFSET.check(&format!("airframe.tether_offset[{i}]"), "m", v)?;
+        }
+        Ok(())
+    }
+}
+
+impl RateLoopParams {
+    /// Each body-rate gain [1/s].
+    pub const GAIN: Bound = Bound::positive(1e4);
+
+    pub fn validate(&self) -> Result<(), String> {
+        for (i, &v) in self.gains.iter().enumerate() {
+            Self::GAIN.check(&format!("rate_loop.gains[{i}]"), "1/s", v)?;
+        }
+        Ok(())
+    }
+}
+
 /// Rotor `i`: position in the body frame and the sign of its yaw reaction about body `+z` (down).
 pub const ROTOR_LAYOUT: [(f64, f64, f64); 4] = [
     // (x forward, y right) as multiples of arm/√2, yaw sign
@@ -74,32 +150,10 @@ impl VehicleParams {
         Ok(())
     }
 
+    /// An error naming the first parameter outside its admissible range.
     pub fn validate(&self) -> Result<(), String> {
         self.model.validate()?;
-        let positive = [
-            ("inertia[0]", self.airframe.inertia[0]),
-            ("inertia[1]", self.airframe.inertia[1]),
-            ("inertia[2]", self.airframe.inertia[2]),
-            ("arm_length", self.airframe.arm_length),
-            ("max_rotor_thrust", self.airframe.max_rotor_thrust),
-            (
-                "yaw_torque_coefficient",
-                self.airframe.yaw_torque_coefficient,
-            ),
-            ("motor_time_constant", self.airframe.motor_time_constant),
-            ("cable_stiffness", self.airframe.cable_stiffness),
-        ];
-        for (name, v) in positive {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(format!(
-                    "airframe.{name} must be finite and positive, got {v}"
-                ));
-            }
-        }
-        if self.airframe.tether_offset.iter().any(|x| !x.is_finite()) {
-            return Err("airframe.tether_offset must be finite".into());
-        }
-        Ok(())
+        self.airframe.validate()
     }
 
     /// `J` [kg m²], body frame.

@@ -16,13 +16,8 @@
 //! renormalised and `ω` projected onto `n`'s normal plane (removes round-off drift only).
 
 use super::{ExternalForces, Plant, StepReport};
-use controller::math::{e3, exp_so3, orthonormalize};
+use controller::math::{e3, exp_so3, orthonormalize, renormalize};
 
-/// One Newton-Schulz step towards SO(3), `R (3I - RᵀR)/2`: removes the round-off of a product of
-/// rotations (quadratic convergence; `R` is already orthonormal to ~1e-16 here).
-fn renormalize(r: &Matrix3<f64>) -> Matrix3<f64> {
-    r * (Matrix3::identity() * 3.0 - r.transpose() * r) * 0.5
-}
 use controller::{Command, Measurement, ModelParams};
 use nalgebra::{Matrix3, Vector3};
 

@@ -80,6 +80,7 @@ impl RigidPlant {
         initial: &RigidState,
     ) -> Result<Self, String> {
         params.validate()?;
+        rate_loop.validate()?;
         VehicleParams::check_timestep(timestep)?;
         let j = params.inertia_matrix();
         let mut plant = RigidPlant {
