@@ -3,7 +3,7 @@
 //!
 //! Brownian model of Sec. VI, per body: `ḋ = (-d + a ⊙ w) ⊙ β`, with `β = [16.5, 15, 19]` [1/s],
 //! `a_L = [1.6, 1.5, 2.2]`, `a_Q = [3.2, 3, 4.4]` [N], and `w` zero-mean Gaussian, drawn once per
-//! sample time `T_s` and held, with variance `noise_power` (design.md §8: "noise power 1e-3" is
+//! sample time `T_s` and held, with variance `noise_power` (docs/control-law.md §3, misprint 10: "noise power 1e-3" is
 //! variance 1e-3 per 1 ms sample). Between samples the filter is solved exactly.
 
 use crate::plant::ExternalForces;

@@ -1,5 +1,6 @@
-//! qsls: a quadrotor with a cable-slung load under UDE-based robust control (the paper in
-//! `shared/paper`), simulated.
+//! qsls: a quadrotor with a cable-slung load under UDE-based robust control (the paper
+//! *"UDE-based Robust Control of a Quadrotor-Slung-Load System"*; the law as implemented is
+//! derived in `docs/control-law.md`), simulated.
 //!
 //! - [`plant`]: the plants behind one [`plant::Plant`] interface.
 //! - [`disturbance`]: the Brownian disturbances of Sec. VI, constant forces, impulses.

@@ -58,8 +58,8 @@ fn geometric_steady_error_under_a_wrong_load_mass_is_the_mass_error_over_k_x() {
     assert!(ude.last().unwrap().load_error < 1e-4);
 }
 
-/// An uncertain load mass (design.md §9): told 0.03 kg, the law with the disturbance-free
-/// derivative model (§8) at the paper's bandwidth (`k_L = k_C = 10`) diverges on the
+/// An uncertain load mass (docs/control-law.md §4.3): told 0.03 kg, the law with the disturbance-free
+/// derivative model at the paper's bandwidth (`k_L = k_C = 10`) diverges on the
 /// disturbance-free Lissajous with a true 0.075 kg and flies at half the bandwidth; the
 /// disturbance-aware model (the default) flies at the paper's bandwidth up to a load five times
 /// heavier than believed.

@@ -1,8 +1,8 @@
-//! design.md §9: with the disturbance-aware derivative model the estimates are truthful. Under a
+//! docs/control-law.md §4.3: with the disturbance-aware derivative model the estimates are truthful. Under a
 //! constant force on the load (`hover-force`), the loop settles with `Δ̂_L` on the lumped
 //! disturbance the force makes (the formulas below (8), computed by the runner from the true
 //! masses and cable direction), `n = n_d`, `r = r_d`, and the load on the reference; the
-//! disturbance-free model (§8) settles with both off.
+//! disturbance-free model settles with both off.
 
 use qsls::runner::{RunOutput, Sample};
 use qsls::scenario;

@@ -44,7 +44,7 @@ fn lissajous_with_disturbances_is_within_the_papers_error_and_the_ude_buys_3x() 
         let (nominal, _) = run("sim-lissajous", &[&[speed.as_str()], &NO_UDE[..]].concat());
         assert_healthy(&ude);
         assert_healthy(&nominal);
-        // paper 1.9 cm; design.md §9's disturbance-aware derivatives bring it under 1 cm
+        // paper 1.9 cm; docs/control-law.md §4.3's disturbance-aware derivatives bring it under 1 cm
         assert!(
             ude.mean_load_error_m <= 0.010,
             "v_d={v}: mean load error {} m (paper 1.9 cm)",
@@ -91,7 +91,7 @@ fn without_disturbance_the_error_converges_below_a_tenth_of_a_millimetre() {
     }
 }
 
-/// design.md §8: derivatives taken the paper's way (nominal part, estimation errors zero) make
+/// docs/control-law.md §4.4: derivatives taken the paper's way (nominal part, estimation errors zero) make
 /// the loop unstable at the paper's gains. A guard that the corrected derivatives are in use.
 #[test]
 fn paper_printed_derivative_definition_diverges() {

@@ -10,7 +10,7 @@
 //! - [`choice`]: closed sets of named choices (laws, models, trajectory kinds), one list each.
 //! - [`state`]: the byte format of a controller's saved state.
 //! - [`types`]: measurement, command, diagnostics, the [`types::Controller`] interface.
-//! - [`ude`]: the control law, eqs (10)-(21) as corrected in design.md §8.
+//! - [`ude`]: the control law, eqs (10)-(21) as corrected in docs/control-law.md.
 //! - [`geometric`]: the baseline of Sreenath, Lee and Kumar (CDC 2013).
 //!
 //! Frame: the paper's inertial frame, `e3` down, gravity `+g e3`. No I/O in this crate.

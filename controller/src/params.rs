@@ -92,10 +92,10 @@ pub struct Gains {
     /// `k_C` [1/s], cable UDE filter bandwidth `G_C(s) = k_C/(s + k_C)`. 0 turns the UDE off. Default 10.
     pub k_c: f64,
     /// `k_X` [1/s], bandwidth of the filter that gives the disturbance-aware derivative model its
-    /// load constant `c_L` (design.md §9; used with `derivatives = disturbance-aware`). 0 makes
+    /// load constant `c_L` (docs/control-law.md §4.3; used with `derivatives = disturbance-aware`). 0 makes
     /// that model the disturbance-free one. Default 10 (= `k_L`'s default).
     pub k_x: f64,
-    /// `k_Y` [1/s], the same for the cable constant `c_C` (design.md §9). Default 10 (= `k_C`'s).
+    /// `k_Y` [1/s], the same for the cable constant `c_C` (docs/control-law.md §4.3). Default 10 (= `k_C`'s).
     pub k_y: f64,
 }
 
@@ -199,7 +199,7 @@ impl Gains {
     }
 }
 
-/// The coefficient of `n_d` in `W` (design.md §8).
+/// The coefficient of `n_d` in `W` (docs/control-law.md §3, misprint 5).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum CableFeedforward {
@@ -210,18 +210,18 @@ pub enum CableFeedforward {
     KN,
 }
 
-/// Along which model the controller differentiates its own signals (design.md §8, §9).
+/// Along which model the controller differentiates its own signals (docs/control-law.md §4).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum DerivativeModel {
     /// Exact derivatives along the closed-loop x-system (8) with the unknown part of the load and
     /// cable disturbances held at the constants `c_L`, `c_C` that two UDEs of their own estimate
-    /// (bandwidths `k_X`, `k_Y`), UDE states propagated (design.md §9). Default: under a steady
+    /// (bandwidths `k_X`, `k_Y`), UDE states propagated (docs/control-law.md §4.3). Default: under a steady
     /// disturbance the estimates then equal it and `n = n_d`.
     #[default]
     DisturbanceAware,
     /// Exact derivatives along the disturbance-free closed-loop model (`c_L = c_C = 0`), UDE
-    /// states propagated (design.md §8). Identical to `disturbance-aware` without disturbance.
+    /// states propagated (docs/control-law.md §4.2). Identical to `disturbance-aware` without disturbance.
     #[serde(alias = "closed-loop")]
     DisturbanceFree,
     /// The paper's definition: nominal part with estimation errors zero (`ė_v = -w`, `Δ̂`

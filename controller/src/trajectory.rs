@@ -1,7 +1,7 @@
 //! Load reference trajectories `p_d(t)` with exact time derivatives of orders 0..=5.
 //!
 //! All positions are in the paper's inertial frame (metres, `e3` pointing down). The
-//! controller needs `p_d` up to its 5th derivative (design.md §8: `ṙ_d`, and so `ω_Q`, need
+//! controller needs `p_d` up to its 5th derivative (docs/control-law.md §2: `ṙ_d`, and so `ω_Q`, need
 //! `p_d^(5)`), so every trajectory returns all six.
 //!
 //! To add your own, implement [`Trajectory`]; for a curve `c(γ)` flown at constant speed,
@@ -296,7 +296,7 @@ impl<C: SpaceCurve> Trajectory for ConstantSpeed<C> {
     }
 }
 
-/// `P(t)` of Definition 1, corrected (design.md §8):
+/// `P(t)` of Definition 1, corrected (docs/control-law.md §6):
 /// `P = m_Q/(m_Q+m_L) · ℓ ‖S(ň) p_d^(3)‖² / ‖g e3 - p̈_d‖³`, `ň = (p̈_d - g e3)/‖p̈_d - g e3‖`.
 /// The cable stays taut along the error-free motion while `P < 1`.
 pub fn feasibility_p(point: &TrajectoryPoint, model: &ModelParams) -> f64 {

@@ -1,4 +1,4 @@
-//! The UDE-based backstepping controller of Sec. IV, as corrected in design.md §8.
+//! The UDE-based backstepping controller of Sec. IV, as corrected in docs/control-law.md.
 //!
 //! Where each equation lives:
 //! - [`UdeController::load_law`]: (13) `F_xd`, (10) `T_x`, the load UDE (14)
@@ -8,11 +8,11 @@
 //! - [`UdeController::load_rates`], [`UdeController::cable_rates`]: the x-system (8) along which
 //!   the law's derivatives are taken, and the UDE filter equations.
 //! - [`UdeController::model_constants`]: the one place that decides which model that is
-//!   (design.md §9 disturbance-aware, with held constants `c_L`, `f_C`; §8 disturbance-free; the
+//!   (docs/control-law.md §4.3 disturbance-aware, with held constants `c_L`, `f_C`; disturbance-free; the
 //!   paper's nominal one).
 //! - [`UdeController::command`]: (6) `T = -F_xᵀ r` and (21) `ω_Q`.
 //! - [`UdeFilters::advance`]: the four UDEs between updates (first-order hold on the measurement):
-//!   the law's `Δ̂_L`, `Δ̂_C` (14), and the §9 model's constants `c_L`, `c_C`.
+//!   the law's `Δ̂_L`, `Δ̂_C` (14), and the disturbance-aware model's constants `c_L`, `c_C`.
 //!
 //! Derivatives (`Ḟ_xd, F̈_xd, F⃛_xd, ω̇_d, ω̈_d, ṙ_d`) come from jets (see `jet.rs`): the law is
 //! evaluated on jets of the model state, the state jets are extended by one order through the
@@ -35,7 +35,7 @@ pub const ORDERS: usize = 4;
 type J = Jet<ORDERS>;
 type V = VJet<ORDERS>;
 
-/// How far each state jet must reach (design.md §8, "What each term needs"):
+/// How far each state jet must reach (docs/control-law.md §2, "What each term needs"):
 /// `e_p, e_v, ϖ_L` to 3rd order (for `F⃛_xd`), `n` to 2nd (for `ω̈_d`), `ω, ϖ_C` to 1st (for `τ̇_x`).
 const LEN_LOAD: usize = 4;
 const LEN_N: usize = 3;
@@ -59,10 +59,10 @@ pub struct ModelState {
     pub varpi_l: Vector3<f64>,
     /// Cable UDE state `ϖ_C` [rad/s].
     pub varpi_c: Vector3<f64>,
-    /// Held constant `c_L` [m/s²] in the model's `ė_v` (design.md §9; zero in the §8 model).
+    /// Held constant `c_L` [m/s²] in the model's `ė_v` (docs/control-law.md §4.3; zero in the disturbance-free model).
     pub c_l: Vector3<f64>,
     /// Held constant `f_C = -c_C` [rad/s²] in the model's `ω̇ = S(n)τ_x + a_C + S(n) f_C`
-    /// (design.md §9; zero in the §8 model).
+    /// (docs/control-law.md §4.3; zero in the disturbance-free model).
     pub f_c: Vector3<f64>,
 }
 
@@ -143,9 +143,9 @@ impl RefJets {
 ///
 /// Each estimator has the form `Δ̂ = G * (ẏ - a)` with `G(s) = k/(s + k)`:
 /// - the load UDE with `y = v_L`, `a = F_xd/m_L + g e3` (16), gain `k_L`;
-/// - the cable UDE with `y = S(n)ω`, `a = S(ṅ)ω - Π(n)τ_x` (design.md §8:
+/// - the cable UDE with `y = S(n)ω`, `a = S(ṅ)ω - Π(n)τ_x` (docs/control-law.md §3,
 ///   `Δ_C = S(n)ω̇ + Π(n)τ_x`), gain `k_C`;
-/// - the §9 model's load constant `c_L = G_X * (Δ_Lx - a_L)`: `y = v_L`,
+/// - the disturbance-aware model's load constant `c_L = G_X * (Δ_Lx - a_L)`: `y = v_L`,
 ///   `a = T_x n/m_L + g e3 + a_L` with the measured attitude-error part
 ///   `a_L = -n nᵀ Π(r) F_x/(m_L + m_Q)`, gain `k_X`;
 /// - its cable constant `c_C = G_Y * (Δ_C - S(n) a_C)`: `y = S(n)ω`,
@@ -171,7 +171,7 @@ pub struct UdeFilters {
     /// `a_L` [m/s²] and `a_C` [rad/s²] held since `t`.
     pub a_l: Vector3<f64>,
     pub a_c: Vector3<f64>,
-    /// The §9 model's constants `c_L` [m/s²] and `c_C` [rad/s²] at `t`.
+    /// The disturbance-aware model's constants `c_L` [m/s²] and `c_C` [rad/s²] at `t`.
     pub c_l: Vector3<f64>,
     pub c_c: Vector3<f64>,
     /// Their filters' `a` [m/s²], [rad/s²] at `t`, and its rate along the model [m/s³],
@@ -262,7 +262,7 @@ impl UdeFilters {
 }
 
 /// The measured attitude-error parts of the lumped disturbances (the formulas below (8), with
-/// `Π(r)F_x` as design.md §8 corrects them): `a_L = -n nᵀ Π(r) F_x/(m_L + m_Q)` [m/s²] in the
+/// `Π(r)F_x` as docs/control-law.md §3 corrects them): `a_L = -n nᵀ Π(r) F_x/(m_L + m_Q)` [m/s²] in the
 /// load's and `a_C = -S(n) Π(r) F_x/(m_Q ℓ)` [rad/s²] in the cable's.
 fn attitude_error_terms(
     n: &Vector3<f64>,
@@ -450,7 +450,7 @@ impl UdeController {
     }
 
     /// Load-state rates along the model: `ė_p = e_v`, `ė_v = T_x n/m_L + g e3 - p̈_d + c_L`
-    /// ((8) with the unknown part of `Δ_Lx` held at `c_L`, design.md §9; `c_L = 0` in §8's),
+    /// ((8) with the unknown part of `Δ_Lx` held at `c_L`, docs/control-law.md §4.3; `c_L = 0` in the disturbance-free model's),
     /// `ϖ̇_L = -k_L ϖ_L - k_L v_L - F_xd/m_L - g e3`.
     /// Paper's nominal model instead: `ė_v = -w`.
     fn load_rates(&self, x: &StateJets, load: &LoadJets, rf: &RefJets) -> (V, V, V) {
@@ -471,7 +471,7 @@ impl UdeController {
 
     /// Cable-state rates along the model: `ω̇ = S(n) τ_x + a_C + S(n) f_C` with
     /// `a_C = -S(n) Π(r) F_x/(m_Q ℓ)` held at its measured value and `f_C` the held constant of
-    /// design.md §9 (`f_C` is held, not `S(n) f_C`: that keeps the model's `ω ⊥ n`),
+    /// docs/control-law.md §4.3 (`f_C` is held, not `S(n) f_C`: that keeps the model's `ω ⊥ n`),
     /// `ϖ̇_C = -k_C ϖ_C - k_C S(n)ω - S(ṅ)ω + Π(n) τ_x`.
     /// Paper's nominal model instead: `ω̇ = S(n)(τ_x - Δ̂_C)`.
     fn cable_rates(&self, x: &StateJets, law: &LawJets, r: &Vector3<f64>) -> (V, V) {
@@ -607,7 +607,7 @@ impl UdeController {
     }
 
     /// The held constants `(c_L, f_C)` of the model the derivatives follow: the one place that
-    /// decides it. Disturbance-aware (design.md §9): `c_L` and `f_C = -c_C` from their own UDEs;
+    /// decides it. Disturbance-aware (docs/control-law.md §4.3): `c_L` and `f_C = -c_C` from their own UDEs;
     /// every other model: zero (the paper's nominal model does not use them).
     pub fn model_constants(&self, filters: &UdeFilters) -> (Vector3<f64>, Vector3<f64>) {
         match self.params.options.derivatives {

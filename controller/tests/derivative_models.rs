@@ -1,4 +1,4 @@
-//! design.md §9: without disturbance and with exact parameters, the disturbance-aware derivative
+//! docs/control-law.md §4.3: without disturbance and with exact parameters, the disturbance-aware derivative
 //! model is the disturbance-free one, because the unknown parts it estimates are then zero.
 //!
 //! That is a statement about the continuous-time closed loop, and this test checks it there: the
@@ -41,7 +41,7 @@ impl Loop<'_> {
         let (m, k) = (&p.model, &p.gains);
         let [_p_l, v_l, n, w, vl, vc, vx, vy] = x.v;
         let refp = self.traj.sample(t);
-        // the §9 constants from their filters, c_L = k_X (v_L + ϖ_X), c_C = k_Y (S(n)ω + ϖ_Y);
+        // the disturbance-aware model's constants from their filters, c_L = k_X (v_L + ϖ_X), c_C = k_Y (S(n)ω + ϖ_Y);
         // the controller decides whether its model uses them
         let mut filters = UdeFilters::start(t, &v_l, &n.cross(&w));
         filters.c_l = (v_l + vx) * k.k_x;
@@ -73,7 +73,7 @@ impl Loop<'_> {
         let v_l_dot = n * (tension / m.m_l) + e3() * m.g;
         let n_dot = w.cross(&n);
         let w_dot = n.cross(&(-r_axis * thrust / m.m_q)) / m.ell;
-        // UDEs (14) and design.md §9, in the paper's time-domain form
+        // UDEs (14) and docs/control-law.md §4.3, in the paper's time-domain form
         let pi_r_fx = project_out(&r_axis, &f_x);
         let a_l = -n * n.dot(&pi_r_fx) / (m.m_l + m.m_q);
         let a_c = -n.cross(&pi_r_fx) / (m.m_q * m.ell);

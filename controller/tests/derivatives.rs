@@ -1,5 +1,5 @@
 //! Every derivative the law uses (`Ḟ_xd, F̈_xd, F⃛_xd, ω̇_d, ω̈_d, ṙ_d`) against central finite
-//! differences along the model's own closed loop (design.md §8, and §9 with its constants `c_L`,
+//! differences along the model's own closed loop (docs/control-law.md §4.2, and §4.3 with its constants `c_L`,
 //! `f_C` held), integrated here by RK4 from the model equations written out independently of the
 //! controller's jets.
 
