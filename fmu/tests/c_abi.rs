@@ -546,12 +546,17 @@ fn a_state_of_an_older_format_version_is_refused_with_its_version() {
         bytes
     };
     // the format version follows the 8-byte magic: make it the previous one
-    for (b, v) in bytes[8..12].iter_mut().zip(2u32.to_le_bytes()) {
+    for (b, v) in bytes[8..12].iter_mut().zip(3u32.to_le_bytes()) {
         *b = v as std::ffi::c_char;
     }
     let mut restored: *mut std::ffi::c_void = std::ptr::null_mut();
     let s = unsafe { (lib.deserialize)(inst.c, bytes.as_ptr(), size, &mut restored) };
-    expect_error(&inst, s, ERROR, "state format version 2");
+    expect_error(
+        &inst,
+        s,
+        ERROR,
+        "state format version 3 was written by another release of this FMU; this one reads only version 4",
+    );
     assert!(restored.is_null());
 }
 
