@@ -26,7 +26,11 @@ fn run(c: &mut dyn Controller, from: usize, to: usize) -> Vec<u64> {
         .flat_map(|i| {
             let t = i as f64 * 1e-3;
             let out = c.update(t, &measurement(t), &traj.sample(t)).unwrap();
-            [out.command.thrust, out.command.body_rates.x, out.command.body_rates.z]
+            [
+                out.command.thrust,
+                out.command.body_rates.x,
+                out.command.body_rates.z,
+            ]
         })
         .map(f64::to_bits)
         .collect()
@@ -42,13 +46,19 @@ fn every_law_restored_from_its_saved_state_continues_bit_identically() {
         let expected = run(a.as_mut(), 300, 600);
         let mut b = spec.build();
         b.restore_state(&saved).unwrap();
-        assert!(run(b.as_mut(), 300, 600) == expected, "{kind}: restored run differs");
+        assert!(
+            run(b.as_mut(), 300, 600) == expected,
+            "{kind}: restored run differs"
+        );
         // and a fresh controller is not the same where the law has memory (the UDE filters, the
         // differentiator): the state carried something. (`nominal`'s filters have zero gains
         // and the geometric law keeps only the time.)
         if !matches!(kind, LawKind::Geometric | LawKind::Nominal) {
             let mut fresh = spec.build();
-            assert!(run(fresh.as_mut(), 300, 600) != expected, "{kind}: no state carried");
+            assert!(
+                run(fresh.as_mut(), 300, 600) != expected,
+                "{kind}: no state carried"
+            );
         }
     }
 }
@@ -66,11 +76,18 @@ fn another_laws_state_another_version_or_a_truncated_state_is_refused_and_change
     let at = 4 + "ude".len();
     v2[at..at + 4].copy_from_slice(&2u32.to_le_bytes());
     let e = ude.restore_state(&v2).unwrap_err();
-    assert!(e.contains("format version 2; this build reads only version 1"), "{e}");
+    assert!(
+        e.contains("format version 2; this build reads only version 1"),
+        "{e}"
+    );
     let e = ude.restore_state(&before[..before.len() - 3]).unwrap_err();
     assert!(e.contains("truncated"), "{e}");
     let mut longer = before.clone();
     longer.push(0);
     assert!(ude.restore_state(&longer).unwrap_err().contains("trailing"));
-    assert_eq!(ude.save_state(), before, "a refused restore changed the state");
+    assert_eq!(
+        ude.save_state(),
+        before,
+        "a refused restore changed the state"
+    );
 }

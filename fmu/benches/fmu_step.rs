@@ -2,8 +2,8 @@
 //! `fmi2DoStep` (one control period), `fmi2GetReal` (4 command outputs).
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use qsls_fmi::host::{FmiLibrary, HostInstance};
 use qsls_fmu::description::guid;
-use qsls_fmu::host::{FmiLibrary, HostInstance};
 use qsls_fmu::variables::variables;
 use std::hint::black_box;
 

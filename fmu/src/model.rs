@@ -2,13 +2,16 @@
 //! command, and how the law is sampled inside `fmi2DoStep`. No FMI plumbing here.
 
 use crate::variables::{
-    Causality, Index, Kind, ReferenceSource, Variability, Variables, variables,
+    Bind, Causality, Index, ReferenceSource, Variability, Variables, variables,
 };
+use controller::state::{StateReader, StateWriter};
 use controller::trajectory::feasibility_p;
 use controller::{
     Controller, LawSpec, Measurement, Trajectory, TrajectoryKind, TrajectoryPoint, TrajectorySpec,
 };
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
+use qsls_fmi::description::ModelInfo;
+pub use qsls_fmi::model::{FmuModel, Phase, StepFailure};
 use std::sync::Arc;
 
 /// The rotation matrix of an attitude quaternion `[w, x, y, z]` (body to inertial), normalised.
@@ -35,21 +38,6 @@ pub fn quaternion_from_attitude(r: &Matrix3<f64>) -> [f64; 4] {
 /// How close (in control periods) a step's end may come to a grid point and still leave it
 /// to the next step.
 pub const GRID_TOLERANCE: f64 = 1e-6;
-
-/// Why a step stopped early.
-#[derive(Clone, Debug, PartialEq)]
-pub struct StepFailure {
-    /// The time up to which the step succeeded [s].
-    pub reached: f64,
-    pub message: String,
-}
-
-/// Whether the experiment is initialised (fixed parameters frozen).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Phase {
-    Configuring,
-    Running,
-}
 
 /// Values of every variable, the controller, and the sampling clock.
 #[derive(Clone, Debug)]
@@ -114,52 +102,7 @@ impl Model {
         }
     }
 
-    /// Check that `vr` exists and is accessed as `kind` (enumerations as Integer).
-    pub fn check_vr(&self, vr: u32, kind: Kind) -> Result<usize, String> {
-        let i = vr as usize;
-        match self.vars.list.get(i) {
-            None => Err(format!(
-                "unknown value reference {vr} (the model has 0..{})",
-                self.vars.list.len() - 1
-            )),
-            Some(v) if v.kind != kind => Err(format!(
-                "value reference {vr} ({}) is {:?}, not {kind:?}",
-                v.name, v.kind
-            )),
-            Some(_) => Ok(i),
-        }
-    }
-
-    /// Check that `value` may be written to `vr` now; nothing is written.
-    pub fn check_set(
-        &self,
-        vr: u32,
-        kind: Kind,
-        value: f64,
-        phase: Phase,
-    ) -> Result<usize, String> {
-        let i = self.check_vr(vr, kind)?;
-        let v = &self.vars.list[i];
-        match (v.causality, v.variability, phase) {
-            (Causality::Output, _, _) => {
-                return Err(format!("{} is an output and cannot be set", v.name));
-            }
-            (Causality::Parameter, Variability::Fixed, Phase::Running) => {
-                return Err(format!(
-                    "{} is a fixed parameter: set it before fmi2ExitInitializationMode",
-                    v.name
-                ));
-            }
-            _ => {}
-        }
-        if kind == Kind::Integer && value.fract() != 0.0 {
-            return Err(format!("{} must be a whole number, got {value}", v.name));
-        }
-        v.check(value, &self.vars.types)?;
-        Ok(i)
-    }
-
-    /// Write values already checked with [`Model::check_set`]; tunables take effect at once
+    /// Write values already checked with `qsls_fmi::model::check_set`; tunables take effect at once
     /// (the law is rebuilt from the new spec and keeps its state).
     /// On error nothing is changed.
     pub fn apply_set(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
@@ -218,7 +161,7 @@ impl Model {
     }
 
     /// Freeze the fixed parameters and compute the initial outputs from the current inputs.
-    pub fn initialize(&mut self, t0: f64) -> Result<(), String> {
+    fn initialize_at(&mut self, t0: f64) -> Result<(), String> {
         self.spec = self.law_spec()?;
         self.controller = self.spec.build();
         self.builtin = Some(Arc::from(self.trajectory_spec()?.build()));
@@ -330,5 +273,70 @@ impl Model {
         }
         self.time = end;
         Ok(())
+    }
+}
+
+/// The format of [`FmuModel::save_extra`]: the sampling clock and the controller's own state.
+const EXTRA_VERSION: u32 = 1;
+
+impl FmuModel for Model {
+    type Bind = Bind;
+
+    fn info() -> &'static ModelInfo {
+        crate::description::info()
+    }
+    fn variables() -> &'static qsls_fmi::variables::Variables<Bind> {
+        &variables().table
+    }
+    fn guid() -> &'static str {
+        crate::description::guid()
+    }
+    fn new() -> Self {
+        Model::new()
+    }
+    fn values(&self) -> &[f64] {
+        &self.values
+    }
+    fn apply_set(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
+        Model::apply_set(self, vrs, values)
+    }
+    fn set_start_time(&mut self, t0: f64) {
+        (self.t0, self.time) = (t0, t0);
+    }
+    fn start_time(&self) -> f64 {
+        self.t0
+    }
+    fn time(&self) -> f64 {
+        self.time
+    }
+    fn initialize(&mut self) -> Result<(), String> {
+        self.initialize_at(self.t0)
+    }
+    fn do_step(&mut self, t: f64, h: f64) -> Result<(), StepFailure> {
+        Model::do_step(self, t, h)
+    }
+    /// `t0`, `time`, the index of the next sample, then the controller's `save_state`.
+    fn save_extra(&self) -> Vec<u8> {
+        let mut w = StateWriter::new("controller-fmu", EXTRA_VERSION);
+        w.f64(self.t0);
+        w.f64(self.time);
+        w.u64(self.next_sample);
+        let law = self.controller.save_state();
+        w.u32(law.len() as u32);
+        w.bytes.extend_from_slice(&law);
+        w.finish()
+    }
+    fn restore(values: Vec<f64>, extra: &[u8], initialized: bool) -> Result<Self, String> {
+        let mut r = StateReader::new(extra, "controller-fmu", EXTRA_VERSION)?;
+        let mut model = Model::new();
+        model.values = values;
+        model.t0 = r.f64()?;
+        model.time = r.f64()?;
+        model.next_sample = r.u64()?;
+        let n = r.u32()? as usize;
+        let law = r.take(n)?;
+        r.finish()?;
+        model.rebuild(initialized, law)?;
+        Ok(model)
     }
 }

@@ -17,60 +17,8 @@ use controller::{
     CableFeedforward, Choice, DerivativeModel, Gains, GeometricGains, LawKind, LawOptions, LawSpec,
     ModelParams, TrajectoryKind,
 };
+pub use qsls_fmi::variables::{Builder, Causality, EnumType, Kind, UNITS, Variability, Variable};
 use std::sync::OnceLock;
-
-/// FMI 2 causality.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Causality {
-    Parameter,
-    Input,
-    Output,
-}
-
-/// FMI 2 variability.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Variability {
-    /// Set before initialisation only.
-    Fixed,
-    /// May be set between steps.
-    Tunable,
-    /// Changes continuously (inputs from the plant).
-    Continuous,
-    /// Changes only at control samples (the outputs).
-    Discrete,
-}
-
-/// The FMI accessor a variable is read and written with (`fmi2GetReal`, `fmi2GetInteger`).
-/// Enumerations are accessed as Integers.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Kind {
-    Real,
-    Integer,
-}
-
-/// An FMI `<Enumeration>` type generated from a [`Choice`]: items in `ALL` order, values 0, 1, ...
-#[derive(Clone, Debug)]
-pub struct EnumType {
-    /// The `SimpleType` name (`LawKind`).
-    pub name: &'static str,
-    /// `(name, description)` of each item; the value is the position.
-    pub items: Vec<(&'static str, &'static str)>,
-    /// Decode with the enum's `TryFrom<i64>`: an error for a value that is no item.
-    pub decode: fn(i64) -> Result<(), String>,
-}
-
-fn decode_as<T: Choice>(v: i64) -> Result<(), String> {
-    T::from_value(v).map(|_| ())
-}
-
-/// The enumeration type of `T`.
-pub fn enum_type<T: Choice>(name: &'static str) -> EnumType {
-    EnumType {
-        name,
-        items: T::ALL.iter().map(|c| (c.name(), c.help())).collect(),
-        decode: decode_as::<T>,
-    }
-}
 
 /// Where a parameter's value goes in the [`LawSpec`] the FMU builds its law from.
 #[derive(Clone, Copy)]
@@ -119,46 +67,6 @@ impl Bind {
         Ok(())
     }
 }
-
-/// One variable.
-#[derive(Clone)]
-pub struct Variable {
-    pub name: String,
-    pub kind: Kind,
-    /// The `<Enumeration>` type (an index into [`Variables::types`]), for enumerations.
-    pub enumeration: Option<usize>,
-    pub causality: Causality,
-    pub variability: Variability,
-    /// Unit name from [`UNITS`] ("" for none).
-    pub unit: &'static str,
-    pub start: f64,
-    /// Declared in the XML (finite ends) and enforced on set.
-    pub bound: Bound,
-    pub description: String,
-    /// For the law's parameters: where the value goes in the [`LawSpec`].
-    pub bind: Option<Bind>,
-}
-
-/// Units and their SI base-unit exponents `(kg, m, s, rad)`.
-pub const UNITS: &[(&str, [i32; 4])] = &[
-    ("m", [0, 1, 0, 0]),
-    ("m/s", [0, 1, -1, 0]),
-    ("m/s2", [0, 1, -2, 0]),
-    ("m/s3", [0, 1, -3, 0]),
-    ("m/s4", [0, 1, -4, 0]),
-    ("m/s5", [0, 1, -5, 0]),
-    ("kg", [1, 0, 0, 0]),
-    ("s", [0, 0, 1, 0]),
-    ("1/s", [0, 0, -1, 0]),
-    ("N", [1, 1, -2, 0]),
-    ("N/m", [1, 0, -2, 0]),
-    ("N.s/m", [1, 0, -1, 0]),
-    ("N.s", [1, 1, -1, 0]),
-    ("Hz", [0, 0, -1, 0]),
-    ("rad", [0, 0, 0, 1]),
-    ("rad/s", [0, 0, -1, 1]),
-    ("rad/s2", [0, 0, -2, 1]),
-];
 
 /// Where the law's reference comes from (`reference.source`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -217,130 +125,17 @@ pub struct Index {
     pub trajectory_velocity: [usize; 3],
 }
 
-/// The table, its enumeration types and its index.
-#[derive(Clone)]
+/// The controller FMU's table and its index.
+#[derive(Clone, Debug)]
 pub struct Variables {
-    pub list: Vec<Variable>,
-    pub types: Vec<EnumType>,
+    pub table: qsls_fmi::variables::Variables<Bind>,
     pub index: Index,
 }
 
-impl std::fmt::Debug for Variables {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "Variables({} variables)", self.list.len())
-    }
-}
-
-impl Variables {
-    /// The value reference of the variable called `name`.
-    pub fn vr(&self, name: &str) -> Option<usize> {
-        self.list.iter().position(|v| v.name == name)
-    }
-}
-
-struct Builder {
-    list: Vec<Variable>,
-    types: Vec<EnumType>,
-}
-
-impl Builder {
-    fn push(&mut self, v: Variable) -> usize {
-        self.list.push(v);
-        self.list.len() - 1
-    }
-    #[allow(clippy::too_many_arguments)]
-    fn real(
-        &mut self,
-        name: &str,
-        c: Causality,
-        v: Variability,
-        unit: &'static str,
-        start: f64,
-        bound: Bound,
-        desc: &str,
-    ) -> usize {
-        self.push(Variable {
-            name: name.into(),
-            kind: Kind::Real,
-            enumeration: None,
-            causality: c,
-            variability: v,
-            unit,
-            start,
-            bound,
-            description: desc.into(),
-            bind: None,
-        })
-    }
-    fn vec<const D: usize>(
-        &mut self,
-        name: &str,
-        c: Causality,
-        v: Variability,
-        unit: &'static str,
-        start: [f64; D],
-        desc: &str,
-    ) -> [usize; D] {
-        std::array::from_fn(|i| {
-            self.real(
-                &format!("{name}[{}]", i + 1),
-                c,
-                v,
-                unit,
-                start[i],
-                Bound::FINITE,
-                &format!("{desc}, component {}", i + 1),
-            )
-        })
-    }
-    /// A parameter of the law from a [`Field`] of one of its parameter structs.
-    fn field<T: Default>(
-        &mut self,
-        prefix: &str,
-        f: &'static Field<T>,
-        v: Variability,
-        bind: Bind,
-    ) -> usize {
-        let i = self.real(
-            &format!("{prefix}.{}", f.name),
-            Causality::Parameter,
-            v,
-            f.unit,
-            f.default_value(),
-            f.bound,
-            f.doc,
-        );
-        self.list[i].bind = Some(bind);
-        i
-    }
-    /// A Fixed enumeration parameter of type `T`, starting at `start`.
-    fn choice<T: Choice>(
-        &mut self,
-        name: &str,
-        type_name: &'static str,
-        start: T,
-        desc: &str,
-        bind: Option<Bind>,
-    ) -> usize {
-        let t = match self.types.iter().position(|t| t.name == type_name) {
-            Some(t) => t,
-            None => {
-                self.types.push(enum_type::<T>(type_name));
-                self.types.len() - 1
-            }
-        };
-        self.push(Variable {
-            name: name.into(),
-            kind: Kind::Integer,
-            enumeration: Some(t),
-            causality: Causality::Parameter,
-            variability: Variability::Fixed,
-            unit: "",
-            start: start.value() as f64,
-            bound: Bound::non_negative((T::ALL.len() - 1) as f64),
-            description: format!("{desc}: {}", T::listing()),
-            bind,
-        })
+impl std::ops::Deref for Variables {
+    type Target = qsls_fmi::variables::Variables<Bind>;
+    fn deref(&self) -> &Self::Target {
+        &self.table
     }
 }
 
@@ -354,10 +149,7 @@ pub fn variables() -> &'static Variables {
 fn build() -> Variables {
     use Causality::*;
     use Variability::*;
-    let mut b = Builder {
-        list: Vec::new(),
-        types: Vec::new(),
-    };
+    let mut b: Builder<Bind> = Builder::default();
     let frame = "inertial frame, e3 down";
     let spec = LawSpec::default();
     // Inputs: the measurement (motion capture).
@@ -612,21 +404,7 @@ fn build() -> Variables {
         trajectory_velocity,
     };
     Variables {
-        list: b.list,
-        types: b.types,
+        table: b.finish(),
         index,
-    }
-}
-
-impl Variable {
-    /// Whether `v` is an acceptable value, or why not (naming the variable).
-    pub fn check(&self, v: f64, types: &[EnumType]) -> Result<(), String> {
-        if let Some(t) = self.enumeration {
-            return (types[t].decode)(v as i64).map_err(|e| format!("{} = {e}", self.name));
-        }
-        if !v.is_finite() {
-            return Err(format!("{} = {v} is not finite", self.name));
-        }
-        self.bound.check(&self.name, self.unit, v)
     }
 }

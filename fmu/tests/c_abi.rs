@@ -8,8 +8,8 @@ use controller::{
 use qsls::disturbance::{DisturbanceConfig, Disturbances};
 use qsls::plant::Plant;
 use qsls::plant::analytic::{InitialState, PaperPlant};
+use qsls_fmi::host::{FmiLibrary, HostInstance};
 use qsls_fmu::description::guid;
-use qsls_fmu::host::{FmiLibrary, HostInstance};
 use qsls_fmu::model::{attitude_from_quaternion, quaternion_from_attitude};
 use qsls_fmu::variables::{Index, variables};
 use std::ffi::c_int;
@@ -546,7 +546,7 @@ fn a_state_of_an_older_format_version_is_refused_with_its_version() {
         bytes
     };
     // the format version follows the 8-byte magic: make it the previous one
-    for (b, v) in bytes[8..12].iter_mut().zip(3u32.to_le_bytes()) {
+    for (b, v) in bytes[8..12].iter_mut().zip(4u32.to_le_bytes()) {
         *b = v as std::ffi::c_char;
     }
     let mut restored: *mut std::ffi::c_void = std::ptr::null_mut();
@@ -555,7 +555,7 @@ fn a_state_of_an_older_format_version_is_refused_with_its_version() {
         &inst,
         s,
         ERROR,
-        "state format version 3 was written by another release of this FMU; this one reads only version 4",
+        "state format version 4 was written by another release of this FMU; this one reads only version 5",
     );
     assert!(restored.is_null());
 }

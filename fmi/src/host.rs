@@ -7,7 +7,7 @@
 //! declaring it C-variadic is not possible in stable Rust, and on x86-64 and AArch64 Linux the
 //! two calling conventions agree for these pointer arguments.
 
-use crate::fmi2::{fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2ValueReference};
+use crate::abi::{fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2ValueReference};
 use crate::instance::Logger;
 use libloading::Library;
 use std::ffi::{CStr, CString, c_char, c_double, c_int, c_void};

@@ -2,26 +2,24 @@
 //!
 //! ```text
 //! "QSLSFMU\0"  magic (8 bytes)
-//! u32          format version (1)
+//! u32          format version (of this framing)
 //! u32 + bytes  GUID of the model that wrote it
 //! u8           state (0 instantiated, 1 initialization mode, 2 step complete, 3 step failed, 4 terminated, 5 error)
 //! u8           status of the last doStep (0 ok, 2 discard)
-//! f64 × 3      last successful time, t0, time
-//! u64          index of the next control sample
+//! f64          last successful time
 //! u32 + f64s   every variable's value, by value reference
-//! u32 + bytes  the controller's own saved state (`Controller::save_state`: a header naming the
-//!              law and its format version, then what that law carries between updates)
+//! u32 + bytes  the model's own state (`FmuModel::save_extra`: for the controller its clock and
+//!              the controller's `save_state`, for the plant its physics state)
 //! ```
 
-use crate::description::guid;
 use crate::instance::{Snapshot, State, Status};
-use crate::model::Model;
+use crate::model::FmuModel;
 use controller::state::StateReader;
 
 const MAGIC: &[u8; 8] = b"QSLSFMU\0";
-/// 4: the controller's state is its own opaque `save_state` (3 serialised the UDE law's filters
-/// here, field by field).
-const VERSION: u32 = 4;
+/// 5: the model's clock moved into its own bytes (4 kept `t0`, `time` and the sample index
+/// here; 3 serialised the UDE law's filters field by field).
+const VERSION: u32 = 5;
 
 fn state_code(s: State) -> u8 {
     match s {
@@ -47,31 +45,29 @@ fn state_from(c: u8) -> Option<State> {
 }
 
 /// The bytes of a snapshot.
-pub fn serialize(s: &Snapshot) -> Vec<u8> {
+pub fn serialize<M: FmuModel>(s: &Snapshot<M>) -> Vec<u8> {
     let mut b = Vec::new();
     b.extend_from_slice(MAGIC);
     b.extend_from_slice(&VERSION.to_le_bytes());
-    let g = guid();
+    let g = M::guid();
     b.extend_from_slice(&(g.len() as u32).to_le_bytes());
     b.extend_from_slice(g.as_bytes());
     b.push(state_code(s.state));
     b.push(s.last_step as u8);
-    for x in [s.last_successful_time, s.model.t0, s.model.time] {
+    b.extend_from_slice(&s.last_successful_time.to_le_bytes());
+    let values = s.model.values();
+    b.extend_from_slice(&(values.len() as u32).to_le_bytes());
+    for x in values {
         b.extend_from_slice(&x.to_le_bytes());
     }
-    b.extend_from_slice(&s.model.next_sample.to_le_bytes());
-    b.extend_from_slice(&(s.model.values.len() as u32).to_le_bytes());
-    for x in &s.model.values {
-        b.extend_from_slice(&x.to_le_bytes());
-    }
-    let law = s.model.controller.save_state();
-    b.extend_from_slice(&(law.len() as u32).to_le_bytes());
-    b.extend_from_slice(&law);
+    let extra = s.model.save_extra();
+    b.extend_from_slice(&(extra.len() as u32).to_le_bytes());
+    b.extend_from_slice(&extra);
     b
 }
 
 /// A snapshot from bytes, or why they are not one of ours.
-pub fn deserialize(bytes: &[u8]) -> Result<Snapshot, String> {
+pub fn deserialize<M: FmuModel>(bytes: &[u8]) -> Result<Snapshot<M>, String> {
     let mut r = StateReader::raw(bytes);
     if r.take(8)? != MAGIC {
         return Err("not a qsls FMU state (bad magic)".into());
@@ -84,7 +80,7 @@ pub fn deserialize(bytes: &[u8]) -> Result<Snapshot, String> {
     }
     let n = r.u32()? as usize;
     let g = String::from_utf8_lossy(r.take(n)?).to_string();
-    if g != guid() {
+    if g != M::guid() {
         return Err(format!("state was written by a different model (GUID {g})"));
     }
     let state = state_from(r.u8()?).ok_or("bad state code")?;
@@ -93,27 +89,20 @@ pub fn deserialize(bytes: &[u8]) -> Result<Snapshot, String> {
         2 => Status::Discard,
         c => return Err(format!("bad step status code {c}")),
     };
-    let (last_successful_time, t0, time) = (r.f64()?, r.f64()?, r.f64()?);
-    let next_sample = r.u64()?;
-    let mut model = Model::new();
+    let last_successful_time = r.f64()?;
     let count = r.u32()? as usize;
-    if count != model.values.len() {
-        return Err(format!(
-            "state has {count} variables, the model {}",
-            model.values.len()
-        ));
+    let expected = M::variables().list.len();
+    if count != expected {
+        return Err(format!("state has {count} variables, the model {expected}"));
     }
-    for i in 0..count {
-        model.values[i] = r.f64()?;
-    }
+    let values = (0..count)
+        .map(|_| r.f64())
+        .collect::<Result<Vec<f64>, String>>()?;
     let n = r.u32()? as usize;
-    let law = r.take(n)?;
+    let extra = r.take(n)?;
     r.finish()?;
-    model.t0 = t0;
-    model.time = time;
-    model.next_sample = next_sample;
     let initialized = !matches!(state, State::Instantiated | State::InitializationMode);
-    model.rebuild(initialized, law)?;
+    let model = M::restore(values, extra, initialized)?;
     Ok(Snapshot {
         state,
         model,

@@ -2,7 +2,7 @@
 //! C ABI in `fmi2.rs` only converts pointers and calls into here.
 
 use crate::description::LOG_CATEGORIES;
-use crate::model::{Model, Phase};
+use crate::model::{FmuModel, Phase, check_set};
 use crate::variables::Kind;
 use std::ffi::{CString, c_char, c_int, c_void};
 
@@ -45,8 +45,8 @@ pub struct LogSink {
 /// Marks a live instance (checked before each use, cleared on free).
 pub const MAGIC: u64 = 0x5153_4c53_464d_5532; // "QSLSFMU2"
 
-/// One instance.
-pub struct Instance {
+/// One instance of the model `M`.
+pub struct Instance<M: FmuModel> {
     pub magic: u64,
     pub name: String,
     pub name_c: CString,
@@ -55,7 +55,7 @@ pub struct Instance {
     /// Enabled flag per entry of [`LOG_CATEGORIES`].
     pub categories: Vec<bool>,
     pub state: State,
-    pub model: Model,
+    pub model: M,
     /// Status of the last `fmi2DoStep` and the time it reached.
     pub last_step: Status,
     pub last_successful_time: f64,
@@ -64,15 +64,15 @@ pub struct Instance {
 }
 
 /// A saved FMU state (`fmi2FMUstate`).
-#[derive(Clone, Debug)]
-pub struct Snapshot {
+#[derive(Clone)]
+pub struct Snapshot<M: FmuModel> {
     pub state: State,
-    pub model: Model,
+    pub model: M,
     pub last_step: Status,
     pub last_successful_time: f64,
 }
 
-impl Instance {
+impl<M: FmuModel> Instance<M> {
     pub fn new(name: &str, sink: LogSink, logging_on: bool) -> Self {
         Instance {
             magic: MAGIC,
@@ -82,7 +82,7 @@ impl Instance {
             logging_on,
             categories: vec![true; LOG_CATEGORIES.len()],
             state: State::Instantiated,
-            model: Model::new(),
+            model: M::new(),
             last_step: Status::Ok,
             last_successful_time: 0.0,
             resources: None,
@@ -141,7 +141,7 @@ impl Instance {
     pub fn set(&mut self, func: &str, kind: Kind, vrs: &[u32], values: &[f64]) -> Status {
         let phase = self.phase();
         for (&vr, &v) in vrs.iter().zip(values) {
-            if let Err(e) = self.model.check_set(vr, kind, v, phase) {
+            if let Err(e) = check_set(M::variables(), vr, kind, v, phase) {
                 return self.error(&format!("{func}: {e}; nothing was set"));
             }
         }
@@ -157,14 +157,13 @@ impl Instance {
                 "fmi2SetupExperiment: startTime {start_time} is not finite"
             ));
         }
-        self.model.t0 = start_time;
-        self.model.time = start_time;
+        self.model.set_start_time(start_time);
         Status::Ok
     }
 
     pub fn exit_initialization_mode(&mut self) -> Status {
-        let t0 = self.model.t0;
-        match self.model.initialize(t0) {
+        let t0 = self.model.start_time();
+        match self.model.initialize() {
             Ok(()) => {
                 self.state = State::StepComplete;
                 self.last_successful_time = t0;
@@ -185,7 +184,7 @@ impl Instance {
                 "fmi2DoStep: communicationStepSize must be positive and finite, got {h}"
             ));
         }
-        let now = self.model.time;
+        let now = self.model.time();
         if !t.is_finite() || (t - now).abs() > 1e-9 * now.abs().max(1.0) {
             return self.error(&format!(
                 "fmi2DoStep: currentCommunicationPoint {t} s does not match the FMU's time {now} s"
@@ -195,7 +194,7 @@ impl Instance {
         match self.model.do_step(now, h) {
             Ok(()) => {
                 self.last_step = Status::Ok;
-                self.last_successful_time = self.model.time;
+                self.last_successful_time = self.model.time();
                 Status::Ok
             }
             Err(f) => {
@@ -214,7 +213,7 @@ impl Instance {
 
     /// `fmi2Reset`: exactly the just-instantiated instance.
     pub fn reset(&mut self) -> Status {
-        self.model = Model::new();
+        self.model = M::new();
         self.state = State::Instantiated;
         self.last_step = Status::Ok;
         self.last_successful_time = 0.0;
@@ -222,7 +221,7 @@ impl Instance {
         Status::Ok
     }
 
-    pub fn snapshot(&self) -> Snapshot {
+    pub fn snapshot(&self) -> Snapshot<M> {
         Snapshot {
             state: self.state,
             model: self.model.clone(),
@@ -231,7 +230,7 @@ impl Instance {
         }
     }
 
-    pub fn restore(&mut self, s: &Snapshot) {
+    pub fn restore(&mut self, s: &Snapshot<M>) {
         self.state = s.state;
         self.model = s.model.clone();
         self.last_step = s.last_step;

@@ -1,0 +1,249 @@
+//! `modelDescription.xml`, the GUID and `documentation/index.html` of a model, all generated
+//! from its variable table and its [`ModelInfo`].
+
+use crate::variables::{Causality, Kind, UNITS, Variability, Variable, Variables};
+use sha2::{Digest, Sha256};
+use std::fmt::Write;
+
+/// What `modelDescription.xml` says of a model besides its variables.
+#[derive(Clone, Debug)]
+pub struct ModelInfo {
+    /// The model identifier: the binary is `binaries/<platform>/<identifier>.so`.
+    pub identifier: &'static str,
+    /// One line: what the FMU is.
+    pub description: &'static str,
+    /// `generationTool`, e.g. `qsls-fmu 0.1.0`.
+    pub generation_tool: &'static str,
+    /// `DefaultExperiment`: stop time and step size [s].
+    pub stop_time: f64,
+    pub step_size: f64,
+    /// The documentation page's introduction and semantics (HTML).
+    pub html_intro: &'static str,
+}
+
+/// Log categories: name and description. `logStatusError` messages are always passed on.
+pub const LOG_CATEGORIES: &[(&str, &str)] = &[
+    (
+        "logEvents",
+        "Life-cycle events: initialisation, reset, termination",
+    ),
+    ("logStatusWarning", "Calls that return fmi2Warning"),
+    (
+        "logStatusDiscard",
+        "Calls that return fmi2Discard (always logged)",
+    ),
+    (
+        "logStatusError",
+        "Calls that return fmi2Error (always logged)",
+    ),
+    ("logCalls", "Every FMI call with its arguments"),
+];
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+fn fmt_num(x: f64) -> String {
+    format!("{x:?}")
+}
+
+fn causality<B>(v: &Variable<B>) -> &'static str {
+    match v.causality {
+        Causality::Parameter => "parameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+    }
+}
+
+fn variability<B>(v: &Variable<B>) -> &'static str {
+    match v.variability {
+        Variability::Fixed => "fixed",
+        Variability::Tunable => "tunable",
+        Variability::Continuous => "continuous",
+        Variability::Discrete => "discrete",
+    }
+}
+
+/// `modelDescription.xml` of `info` and `vars` with `guid`.
+pub fn xml_with_guid<B>(info: &ModelInfo, vars: &Variables<B>, guid: &str) -> String {
+    let id = info.identifier;
+    let mut x = String::new();
+    let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        x,
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="{id}" guid="{guid}" description="{}" generationTool="{}" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
+        escape(info.description),
+        escape(info.generation_tool)
+    );
+    let _ = writeln!(
+        x,
+        r#"  <CoSimulation modelIdentifier="{id}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#
+    );
+    x += "  <UnitDefinitions>\n";
+    for (name, [kg, m, s, rad]) in UNITS {
+        let mut attrs = String::new();
+        for (a, e) in [("kg", kg), ("m", m), ("s", s), ("rad", rad)] {
+            if *e != 0 {
+                let _ = write!(attrs, r#" {a}="{e}""#);
+            }
+        }
+        let _ = writeln!(x, r#"    <Unit name="{name}"><BaseUnit{attrs}/></Unit>"#);
+    }
+    x += "  </UnitDefinitions>\n";
+    if !vars.types.is_empty() {
+        x += "  <TypeDefinitions>\n";
+        for t in &vars.types {
+            let _ = writeln!(x, r#"    <SimpleType name="{}">"#, t.name);
+            x += "      <Enumeration>\n";
+            for (value, (name, desc)) in t.items.iter().enumerate() {
+                let _ = writeln!(
+                    x,
+                    r#"        <Item name="{name}" value="{value}" description="{}"/>"#,
+                    escape(desc)
+                );
+            }
+            x += "      </Enumeration>\n    </SimpleType>\n";
+        }
+        x += "  </TypeDefinitions>\n";
+    }
+    x += "  <LogCategories>\n";
+    for (name, desc) in LOG_CATEGORIES {
+        let _ = writeln!(
+            x,
+            r#"    <Category name="{name}" description="{}"/>"#,
+            escape(desc)
+        );
+    }
+    x += "  </LogCategories>\n";
+
+    let _ = writeln!(
+        x,
+        r#"  <DefaultExperiment startTime="0" stopTime="{}" stepSize="{}"/>"#,
+        info.stop_time, info.step_size
+    );
+    x += "  <ModelVariables>\n";
+    for (vr, v) in vars.list.iter().enumerate() {
+        let initial = match v.causality {
+            Causality::Parameter => r#" initial="exact""#,
+            Causality::Output => r#" initial="calculated""#,
+            Causality::Input => "",
+        };
+        let _ = writeln!(
+            x,
+            r#"    <!-- index {} --><ScalarVariable name="{}" valueReference="{vr}" causality="{}" variability="{}"{initial} description="{}">"#,
+            vr + 1,
+            escape(&v.name),
+            causality(v),
+            variability(v),
+            escape(&v.description)
+        );
+        let mut attrs = String::new();
+        if let Some(t) = v.enumeration {
+            let _ = write!(attrs, r#" declaredType="{}""#, vars.types[t].name);
+        }
+        if v.kind == Kind::Real && !v.unit.is_empty() {
+            let _ = write!(attrs, r#" unit="{}""#, v.unit);
+        }
+        if v.causality != Causality::Output {
+            let start = if v.kind == Kind::Integer {
+                format!("{}", v.start as i64)
+            } else {
+                fmt_num(v.start)
+            };
+            let _ = write!(attrs, r#" start="{start}""#);
+        }
+        // an enumeration's range is its items; a Real's or Integer's the finite ends of its bound
+        if v.enumeration.is_none() {
+            for (a, end) in [("min", v.bound.min), ("max", v.bound.max)] {
+                if end.is_finite() {
+                    let end = if v.kind == Kind::Integer {
+                        format!("{}", end as i64)
+                    } else {
+                        fmt_num(end)
+                    };
+                    let _ = write!(attrs, r#" {a}="{end}""#);
+                }
+            }
+        }
+        let tag = match (v.kind, v.enumeration) {
+            (_, Some(_)) => "Enumeration",
+            (Kind::Real, None) => "Real",
+            (Kind::Integer, None) => "Integer",
+        };
+        let _ = writeln!(x, "      <{tag}{attrs}/>\n    </ScalarVariable>");
+    }
+    x += "  </ModelVariables>\n  <ModelStructure>\n    <Outputs>\n";
+    let inputs: Vec<String> = vars
+        .list
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Input)
+        .map(|(i, _)| (i + 1).to_string())
+        .collect();
+    let deps = inputs.join(" ");
+    let outputs: Vec<usize> = vars
+        .list
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Output)
+        .map(|(i, _)| i + 1)
+        .collect();
+    for i in &outputs {
+        let _ = writeln!(x, r#"      <Unknown index="{i}" dependencies="{deps}"/>"#);
+    }
+    x += "    </Outputs>\n    <InitialUnknowns>\n";
+    for i in &outputs {
+        let _ = writeln!(x, r#"      <Unknown index="{i}" dependencies="{deps}"/>"#);
+    }
+    x += "    </InitialUnknowns>\n  </ModelStructure>\n</fmiModelDescription>\n";
+    x
+}
+
+/// The GUID: the first 128 bits of SHA-256 of the description written without one.
+pub fn guid_of<B>(info: &ModelInfo, vars: &Variables<B>) -> String {
+    let h = Sha256::digest(xml_with_guid(info, vars, "").as_bytes());
+    let hex: String = h.iter().take(16).map(|b| format!("{b:02x}")).collect();
+    format!(
+        "{{{}-{}-{}-{}-{}}}",
+        &hex[0..8],
+        &hex[8..12],
+        &hex[12..16],
+        &hex[16..20],
+        &hex[20..32]
+    )
+}
+
+/// `documentation/index.html`: what the FMU is and every variable.
+pub fn documentation_html<B>(info: &ModelInfo, vars: &Variables<B>) -> String {
+    let id = info.identifier;
+    let mut h = String::new();
+    let _ = writeln!(
+        h,
+        "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{id}</title>"
+    );
+    h += "<style>body{font-family:sans-serif;max-width:70em;margin:2em auto}td,th{border:1px solid #ccc;padding:2px 6px}table{border-collapse:collapse}</style></head><body>\n";
+    let _ = writeln!(h, "<h1>{id}: FMI 2.0 Co-Simulation FMU</h1>");
+    h += info.html_intro;
+    h += "<h2>Variables</h2><table><tr><th>vr</th><th>name</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>description</th></tr>\n";
+    for (vr, v) in vars.list.iter().enumerate() {
+        let _ = writeln!(
+            h,
+            "<tr><td>{vr}</td><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            escape(&v.name),
+            causality(v),
+            variability(v),
+            v.unit,
+            if v.causality == Causality::Output {
+                String::new()
+            } else {
+                fmt_num(v.start)
+            },
+            escape(&v.description)
+        );
+    }
+    h += "</table></body></html>\n";
+    h
+}

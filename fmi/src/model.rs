@@ -1,0 +1,100 @@
+//! What an FMU's model must provide to the shared plumbing ([`FmuModel`]), and the checks every
+//! model's variables get the same way.
+
+use crate::description::ModelInfo;
+use crate::variables::{Causality, Kind, Variability, Variables};
+
+/// Whether the experiment is initialised (fixed parameters frozen).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    Configuring,
+    Running,
+}
+
+/// Why a step stopped early.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StepFailure {
+    /// The time up to which the step succeeded [s].
+    pub reached: f64,
+    pub message: String,
+}
+
+/// One FMU's model: its variables' values and whatever it computes from them. The plumbing
+/// (`abi`, `instance`, `snapshot`) does the FMI side: pointers, the state machine, logging,
+/// range checks, state copies.
+pub trait FmuModel: Clone + Sized + 'static {
+    /// What a variable of this model may be bound to (see [`crate::variables::Variable::bind`]).
+    type Bind: Copy + 'static;
+    /// The model's identity and description (for `modelDescription.xml`).
+    fn info() -> &'static ModelInfo;
+    /// The variable table (built once per process).
+    fn variables() -> &'static Variables<Self::Bind>;
+    /// The GUID (computed once per process, see [`crate::description::guid_of`]).
+    fn guid() -> &'static str;
+    /// Every variable at its start value: the just-instantiated model.
+    fn new() -> Self;
+    /// Value of each variable, by value reference (Integers stored exactly as f64).
+    fn values(&self) -> &[f64];
+    /// Write values already checked with [`check_set`]; on error nothing is changed.
+    fn apply_set(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String>;
+    /// `fmi2SetupExperiment(startTime)`.
+    fn set_start_time(&mut self, t0: f64);
+    /// The start time set so far [s].
+    fn start_time(&self) -> f64;
+    /// The current communication point [s].
+    fn time(&self) -> f64;
+    /// `fmi2ExitInitializationMode`: freeze the fixed parameters, compute the initial outputs.
+    fn initialize(&mut self) -> Result<(), String>;
+    /// `fmi2DoStep(t, h)` from the model's own time `t`.
+    fn do_step(&mut self, t: f64, h: f64) -> Result<(), StepFailure>;
+    /// The model's state beyond the variables' values, as bytes of its own format.
+    fn save_extra(&self) -> Vec<u8>;
+    /// The model with these `values` and the `extra` bytes [`FmuModel::save_extra`] wrote,
+    /// initialised or not; an error says what is wrong with them.
+    fn restore(values: Vec<f64>, extra: &[u8], initialized: bool) -> Result<Self, String>;
+}
+
+/// Check that `vr` exists and is accessed as `kind` (enumerations as Integer).
+pub fn check_vr<B>(vars: &Variables<B>, vr: u32, kind: Kind) -> Result<usize, String> {
+    let i = vr as usize;
+    match vars.list.get(i) {
+        None => Err(format!(
+            "unknown value reference {vr} (the model has 0..{})",
+            vars.list.len() - 1
+        )),
+        Some(v) if v.kind != kind => Err(format!(
+            "value reference {vr} ({}) is {:?}, not {kind:?}",
+            v.name, v.kind
+        )),
+        Some(_) => Ok(i),
+    }
+}
+
+/// Check that `value` may be written to `vr` now; nothing is written.
+pub fn check_set<B>(
+    vars: &Variables<B>,
+    vr: u32,
+    kind: Kind,
+    value: f64,
+    phase: Phase,
+) -> Result<usize, String> {
+    let i = check_vr(vars, vr, kind)?;
+    let v = &vars.list[i];
+    match (v.causality, v.variability, phase) {
+        (Causality::Output, _, _) => {
+            return Err(format!("{} is an output and cannot be set", v.name));
+        }
+        (Causality::Parameter, Variability::Fixed, Phase::Running) => {
+            return Err(format!(
+                "{} is a fixed parameter: set it before fmi2ExitInitializationMode",
+                v.name
+            ));
+        }
+        _ => {}
+    }
+    if kind == Kind::Integer && value.fract() != 0.0 {
+        return Err(format!("{} must be a whole number, got {value}", v.name));
+    }
+    v.check(value, &vars.types)?;
+    Ok(i)
+}
