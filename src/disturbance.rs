@@ -9,6 +9,7 @@
 use crate::plant::ExternalForces;
 use controller::field;
 use controller::fields::{Bound, Field, check_fields};
+use controller::state::{StateReader, StateWriter};
 use nalgebra::Vector3;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -181,6 +182,37 @@ pub struct Disturbances {
     samples: u64,
     /// `e^{-β T_s}`, per component.
     decay: Vector3<f64>,
+}
+
+impl Disturbances {
+    /// The state that evolves (the noise generator's position, the Brownian states, the held
+    /// inputs, the sample count), for FMU state copies; the configuration is not included.
+    pub fn save_state(&self, w: &mut StateWriter) {
+        let pos = self.rng.get_word_pos();
+        w.u64((pos >> 64) as u64);
+        w.u64(pos as u64);
+        for v in [&self.d_load, &self.d_quad, &self.u_load, &self.u_quad] {
+            w.v3(v);
+        }
+        w.u64(self.samples);
+    }
+
+    /// Restore what [`Disturbances::save_state`] wrote, into disturbances built from the same
+    /// configuration.
+    pub fn restore_state(&mut self, r: &mut StateReader) -> Result<(), String> {
+        let pos = ((r.u64()? as u128) << 64) | r.u64()? as u128;
+        let (d_load, d_quad, u_load, u_quad) = (r.v3()?, r.v3()?, r.v3()?, r.v3()?);
+        let samples = r.u64()?;
+        self.rng.set_word_pos(pos);
+        (
+            self.d_load,
+            self.d_quad,
+            self.u_load,
+            self.u_quad,
+            self.samples,
+        ) = (d_load, d_quad, u_load, u_quad, samples);
+        Ok(())
+    }
 }
 
 impl Disturbances {

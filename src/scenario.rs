@@ -2,9 +2,8 @@
 //! `--set key=value` overrides any field by its dotted path.
 
 use crate::disturbance::{DisturbanceConfig, Disturbances};
-use crate::plant::Plant;
-use crate::plant::analytic::{InitialState, PaperPlant};
-use crate::plant::rigid::RigidPlant;
+use crate::plant::analytic::InitialState;
+use crate::plant::{AnyPlant, Plant};
 use crate::runner::{ClosedLoop, RunConfig, RunLabels, RunOutput};
 use crate::sensing::{SensingConfig, Sensor};
 use controller::fields::Bound;
@@ -71,6 +70,22 @@ impl PlantConfig {
             model: self.model,
             airframe: self.airframe,
         }
+    }
+
+    /// The initial state of a rigid plant: `initial`, rotors at hover thrust.
+    pub fn rigid_initial_state(&self, initial: &InitialConfig) -> RigidState {
+        let i = initial.state();
+        let v = self.vehicle();
+        RigidState::hanging(
+            i.load_position,
+            i.load_velocity,
+            i.cable_direction,
+            i.cable_rate,
+            i.attitude,
+            v.model.ell,
+            &Vector3::from(v.airframe.tether_offset),
+            v.hover_rotor_thrust(),
+        )
     }
 }
 
@@ -416,49 +431,15 @@ impl Scenario {
 
     /// The initial state of a rigid plant: the paper's initial condition, rotors at hover thrust.
     pub fn rigid_initial_state(&self) -> RigidState {
-        let i = self.initial.state();
-        let v = self.plant.vehicle();
-        RigidState::hanging(
-            i.load_position,
-            i.load_velocity,
-            i.cable_direction,
-            i.cable_rate,
-            i.attitude,
-            v.model.ell,
-            &Vector3::from(v.airframe.tether_offset),
-            v.hover_rotor_thrust(),
-        )
+        self.plant.rigid_initial_state(&self.initial)
     }
 
     pub fn build_plant(&self) -> Result<Box<dyn Plant>, String> {
-        Ok(match self.plant.kind {
-            PlantKind::Analytic => Box::new(PaperPlant::new(
-                self.plant.model,
-                &self.initial.state(),
-                self.plant_dt_s,
-            )),
-            #[cfg(feature = "mujoco")]
-            PlantKind::Mujoco => Box::new(mujoco_plant::MujocoPlant::new(
-                self.plant.vehicle(),
-                self.plant.rate_loop,
-                self.plant_dt_s,
-                &self.rigid_initial_state(),
-            )?),
-            #[cfg(not(feature = "mujoco"))]
-            PlantKind::Mujoco => {
-                return Err(
-                    "plant 'mujoco': this qsls was built without MuJoCo (cargo feature `mujoco`); \
-                     rebuild with the default features, or fly --plant rigid"
-                        .into(),
-                );
-            }
-            PlantKind::Rigid => Box::new(RigidPlant::new(
-                self.plant.vehicle(),
-                self.plant.rate_loop,
-                self.plant_dt_s,
-                &self.rigid_initial_state(),
-            )?),
-        })
+        Ok(Box::new(AnyPlant::build(
+            &self.plant,
+            &self.initial,
+            self.plant_dt_s,
+        )?))
     }
 
     /// Run the scenario in memory (an error if the plant cannot be built).

@@ -90,6 +90,29 @@ pub fn cable_state(m: &Measurement) -> Result<(Vector3<f64>, Vector3<f64>), Cont
     Ok((n, omega))
 }
 
+/// The rotation matrix of an attitude quaternion `[w, x, y, z]` (body to inertial), normalised;
+/// an error for a quaternion of (near) zero or non-finite norm. The FMUs' attitude variables use
+/// this convention, and hosts that compare against the in-process controller must use this
+/// same conversion.
+pub fn attitude_from_quaternion(q: [f64; 4]) -> Result<Matrix3<f64>, String> {
+    let quat = nalgebra::Quaternion::new(q[0], q[1], q[2], q[3]);
+    let norm = quat.norm();
+    if !(norm.is_finite() && norm > 1e-9) {
+        return Err(format!(
+            "quad.attitude {q:?} is not a rotation (norm {norm})"
+        ));
+    }
+    Ok(*nalgebra::UnitQuaternion::from_quaternion(quat)
+        .to_rotation_matrix()
+        .matrix())
+}
+
+/// The quaternion `[w, x, y, z]` of a rotation matrix.
+pub fn quaternion_from_attitude(r: &Matrix3<f64>) -> [f64; 4] {
+    let q = nalgebra::UnitQuaternion::from_matrix(r);
+    [q.w, q.i, q.j, q.k]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -2,7 +2,7 @@
 //! naming the law and the format version, then little-endian numbers. Opaque to its users (the
 //! FMU stores it as it is); each law reads back only what it wrote.
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3, Vector4};
 
 /// Writes a saved state.
 #[derive(Default)]
@@ -33,6 +33,17 @@ impl StateWriter {
     }
     pub fn v3(&mut self, v: &Vector3<f64>) {
         for x in v.iter() {
+            self.f64(*x);
+        }
+    }
+    pub fn v4(&mut self, v: &Vector4<f64>) {
+        for x in v.iter() {
+            self.f64(*x);
+        }
+    }
+    /// Column-major.
+    pub fn m3(&mut self, m: &Matrix3<f64>) {
+        for x in m.iter() {
             self.f64(*x);
         }
     }
@@ -103,6 +114,22 @@ impl<'a> StateReader<'a> {
     }
     pub fn v3(&mut self) -> Result<Vector3<f64>, String> {
         Ok(Vector3::new(self.f64()?, self.f64()?, self.f64()?))
+    }
+    pub fn v4(&mut self) -> Result<Vector4<f64>, String> {
+        Ok(Vector4::new(
+            self.f64()?,
+            self.f64()?,
+            self.f64()?,
+            self.f64()?,
+        ))
+    }
+    /// Column-major.
+    pub fn m3(&mut self) -> Result<Matrix3<f64>, String> {
+        let mut m = Matrix3::zeros();
+        for x in m.iter_mut() {
+            *x = self.f64()?;
+        }
+        Ok(m)
     }
     /// A presence flag: 0 absent, 1 present.
     pub fn flag(&mut self, what: &str) -> Result<bool, String> {

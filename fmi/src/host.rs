@@ -261,6 +261,46 @@ impl<'a> HostInstance<'a> {
         unsafe { (self.lib.do_step)(self.c, t, h, 1) }
     }
 
+    /// The instance's state, serialised (get, size, serialise, free), or the failing status.
+    pub fn serialize_state(&self) -> Result<Vec<u8>, c_int> {
+        let mut st: fmi2FMUstate = std::ptr::null_mut();
+        let mut size = 0;
+        // SAFETY: the FMU's own state handle, freed before returning.
+        unsafe {
+            let s = (self.lib.get_fmu_state)(self.c, &mut st);
+            if s != 0 {
+                return Err(s);
+            }
+            let s = (self.lib.serialized_size)(self.c, st, &mut size);
+            let mut bytes = vec![0 as c_char; size];
+            let s = s.max((self.lib.serialize)(self.c, st, bytes.as_mut_ptr(), size));
+            (self.lib.free_fmu_state)(self.c, &mut st);
+            if s != 0 {
+                return Err(s);
+            }
+            Ok(bytes.into_iter().map(|b| b as u8).collect())
+        }
+    }
+
+    /// Deserialise `bytes` and set the instance to that state; the worst status.
+    pub fn deserialize_state(&self, bytes: &[u8]) -> c_int {
+        let mut st: fmi2FMUstate = std::ptr::null_mut();
+        // SAFETY: `bytes` outlives the call; the state handle is freed before returning.
+        unsafe {
+            let s = (self.lib.deserialize)(
+                self.c,
+                bytes.as_ptr() as *const c_char,
+                bytes.len(),
+                &mut st,
+            );
+            if s != 0 {
+                return s;
+            }
+            let s = (self.lib.set_fmu_state)(self.c, st);
+            s.max((self.lib.free_fmu_state)(self.c, &mut st))
+        }
+    }
+
     /// The callbacks this instance was made with (for instantiating more with the same log).
     pub fn _callbacks_ptr(&self) -> *const fmi2CallbackFunctions {
         &*self._callbacks

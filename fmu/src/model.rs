@@ -9,31 +9,12 @@ use controller::trajectory::feasibility_p;
 use controller::{
     Controller, LawSpec, Measurement, Trajectory, TrajectoryKind, TrajectoryPoint, TrajectorySpec,
 };
-use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
+use nalgebra::Vector3;
 use qsls_fmi::description::ModelInfo;
 pub use qsls_fmi::model::{FmuModel, Phase, StepFailure};
 use std::sync::Arc;
 
-/// The rotation matrix of an attitude quaternion `[w, x, y, z]` (body to inertial), normalised.
-/// Hosts that compare against the in-process controller must use this same conversion.
-pub fn attitude_from_quaternion(q: [f64; 4]) -> Result<Matrix3<f64>, String> {
-    let quat = Quaternion::new(q[0], q[1], q[2], q[3]);
-    let norm = quat.norm();
-    if !(norm.is_finite() && norm > 1e-9) {
-        return Err(format!(
-            "quad.attitude {q:?} is not a rotation (norm {norm})"
-        ));
-    }
-    Ok(*UnitQuaternion::from_quaternion(quat)
-        .to_rotation_matrix()
-        .matrix())
-}
-
-/// The quaternion `[w, x, y, z]` of a rotation matrix.
-pub fn quaternion_from_attitude(r: &Matrix3<f64>) -> [f64; 4] {
-    let q = UnitQuaternion::from_matrix(r);
-    [q.w, q.i, q.j, q.k]
-}
+pub use controller::math::{attitude_from_quaternion, quaternion_from_attitude};
 
 /// How close (in control periods) a step's end may come to a grid point and still leave it
 /// to the next step.

@@ -7,11 +7,13 @@ use crate::mjcf::model_xml;
 use crate::state::{ExternalForces, RigidPhysics, RigidState, StepReport};
 use crate::vehicle::{FlightController, RateLoopParams, VehicleParams};
 use controller::Command;
+use controller::state::{StateReader, StateWriter};
 use mujoco_rs::prelude::*;
 use mujoco_rs::wrappers::mj_model::MjtObjBase;
 use nalgebra::{Vector3, Vector4};
 
 /// The MuJoCo plant.
+#[derive(Clone)]
 pub struct MujocoPlant {
     data: MjData<Box<MjModel>>,
     pub params: VehicleParams,
@@ -162,6 +164,48 @@ impl MujocoPlant {
     /// Simulation time [s].
     pub fn time(&self) -> f64 {
         self.data.ffi().time
+    }
+
+    /// MuJoCo's whole integration state (`mjSTATE_INTEGRATION`: time, positions, velocities,
+    /// actuator states, warm start, controls, applied forces) and the last step's report, for
+    /// FMU state copies.
+    pub fn save_state(&self, w: &mut StateWriter) {
+        let state = self.data.state(MjtState::mjSTATE_INTEGRATION as u32);
+        w.u32(state.len() as u32);
+        for x in state.iter() {
+            w.f64(*x);
+        }
+        w.f64(self.report.tension);
+        w.u8(self.report.slack as u8);
+        w.u8(self.report.saturated as u8);
+    }
+
+    /// Restore what [`MujocoPlant::save_state`] wrote, into a plant built from the same
+    /// parameters.
+    pub fn restore_state(&mut self, r: &mut StateReader) -> Result<(), String> {
+        let n = r.u32()? as usize;
+        let expected = self
+            .data
+            .model()
+            .state_size(MjtState::mjSTATE_INTEGRATION as u32);
+        if n != expected {
+            return Err(format!(
+                "MuJoCo state has {n} numbers, this model's {expected}"
+            ));
+        }
+        let state = (0..n)
+            .map(|_| r.f64())
+            .collect::<Result<Vec<f64>, String>>()?;
+        let report = StepReport {
+            tension: r.f64()?,
+            slack: r.u8()? != 0,
+            saturated: r.u8()? != 0,
+        };
+        self.data
+            .set_state(&state, MjtState::mjSTATE_INTEGRATION as u32)
+            .map_err(|e| format!("MuJoCo refused the state: {e}"))?;
+        self.report = report;
+        Ok(())
     }
 
     /// Total count of MuJoCo warnings raised so far.

@@ -18,6 +18,7 @@
 use super::{ExternalForces, Plant, StepReport};
 use controller::math::{e3, exp_so3, orthonormalize, renormalize};
 
+use controller::state::{StateReader, StateWriter};
 use controller::{Command, Measurement, ModelParams};
 use nalgebra::{Matrix3, Vector3};
 
@@ -151,6 +152,32 @@ impl PaperPlant {
     /// Cable tension `T_L` during the last step [N] (negative: the taut model needed a push).
     pub fn tension(&self) -> f64 {
         self.last_tension
+    }
+
+    /// The state (`p_L`, `v_L`, `n`, `ω`, `R`, `t`) and the last tension, for FMU state copies.
+    pub fn save_state(&self, w: &mut StateWriter) {
+        let s = &self.state;
+        for v in [&s.p_l, &s.v_l, &s.n, &s.omega] {
+            w.v3(v);
+        }
+        w.m3(&s.attitude);
+        w.f64(s.t);
+        w.f64(self.last_tension);
+    }
+
+    /// Restore what [`PaperPlant::save_state`] wrote.
+    pub fn restore_state(&mut self, r: &mut StateReader) -> Result<(), String> {
+        let state = PaperState {
+            p_l: r.v3()?,
+            v_l: r.v3()?,
+            n: r.v3()?,
+            omega: r.v3()?,
+            attitude: r.m3()?,
+            t: r.f64()?,
+        };
+        self.last_tension = r.f64()?;
+        self.state = state;
+        Ok(())
     }
 
     /// Cable tension `T_L` [N] (Sec. III, below (4)) at a state, thrust `T` along `-r`.

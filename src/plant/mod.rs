@@ -14,8 +14,12 @@ pub mod analytic;
 pub mod mujoco;
 pub mod rigid;
 
+use crate::scenario::{InitialConfig, PlantConfig, PlantKind};
+use analytic::PaperPlant;
+use controller::state::{StateReader, StateWriter};
 use controller::{Command, Measurement};
 pub use mujoco_plant::{ExternalForces, StepReport};
+use rigid::RigidPlant;
 
 /// A simulated quadrotor with a slung load.
 pub trait Plant {
@@ -31,4 +35,115 @@ pub trait Plant {
     fn time(&self) -> f64;
     /// `analytic`, `rigid`, `mujoco`.
     fn name(&self) -> &'static str;
+}
+
+/// Any of the plants, built from its configuration: what `qsls run --plant` flies and what the
+/// plant FMU holds (the same code). Cloneable, and its evolving state can be saved as bytes.
+#[derive(Clone)]
+pub enum AnyPlant {
+    Analytic(PaperPlant),
+    Rigid(RigidPlant),
+    #[cfg(feature = "mujoco")]
+    Mujoco(mujoco_plant::MujocoPlant),
+}
+
+/// Format of [`AnyPlant::save_state`].
+const STATE_VERSION: u32 = 1;
+
+impl AnyPlant {
+    /// The plant `cfg.kind` with the true parameters of `cfg`, stepping by `dt` [s], at the
+    /// initial state `initial` (rigid plants: rotors at hover thrust).
+    pub fn build(cfg: &PlantConfig, initial: &InitialConfig, dt: f64) -> Result<Self, String> {
+        Ok(match cfg.kind {
+            PlantKind::Analytic => {
+                AnyPlant::Analytic(PaperPlant::new(cfg.model, &initial.state(), dt))
+            }
+            #[cfg(feature = "mujoco")]
+            PlantKind::Mujoco => AnyPlant::Mujoco(mujoco_plant::MujocoPlant::new(
+                cfg.vehicle(),
+                cfg.rate_loop,
+                dt,
+                &cfg.rigid_initial_state(initial),
+            )?),
+            #[cfg(not(feature = "mujoco"))]
+            PlantKind::Mujoco => {
+                return Err(
+                    "plant 'mujoco': this qsls was built without MuJoCo (cargo feature `mujoco`); \
+                     rebuild with the default features, or fly --plant rigid"
+                        .into(),
+                );
+            }
+            PlantKind::Rigid => AnyPlant::Rigid(RigidPlant::new(
+                cfg.vehicle(),
+                cfg.rate_loop,
+                dt,
+                &cfg.rigid_initial_state(initial),
+            )?),
+        })
+    }
+
+    fn plant(&self) -> &dyn Plant {
+        match self {
+            AnyPlant::Analytic(p) => p,
+            AnyPlant::Rigid(p) => p,
+            #[cfg(feature = "mujoco")]
+            AnyPlant::Mujoco(p) => p,
+        }
+    }
+
+    fn plant_mut(&mut self) -> &mut dyn Plant {
+        match self {
+            AnyPlant::Analytic(p) => p,
+            AnyPlant::Rigid(p) => p,
+            #[cfg(feature = "mujoco")]
+            AnyPlant::Mujoco(p) => p,
+        }
+    }
+
+    /// The evolving state as versioned bytes (not the parameters: restore into a plant built
+    /// from the same configuration).
+    pub fn save_state(&self) -> Vec<u8> {
+        let mut w = StateWriter::new(self.name(), STATE_VERSION);
+        match self {
+            AnyPlant::Analytic(p) => p.save_state(&mut w),
+            AnyPlant::Rigid(p) => p.save_state(&mut w),
+            #[cfg(feature = "mujoco")]
+            AnyPlant::Mujoco(p) => p.save_state(&mut w),
+        }
+        w.finish()
+    }
+
+    /// Restore what [`AnyPlant::save_state`] wrote; an error (another plant kind, another
+    /// version, truncated) leaves the plant as it was.
+    pub fn restore_state(&mut self, bytes: &[u8]) -> Result<(), String> {
+        let mut r = StateReader::new(bytes, self.name(), STATE_VERSION)?;
+        let mut next = self.clone();
+        match &mut next {
+            AnyPlant::Analytic(p) => p.restore_state(&mut r)?,
+            AnyPlant::Rigid(p) => p.restore_state(&mut r)?,
+            #[cfg(feature = "mujoco")]
+            AnyPlant::Mujoco(p) => p.restore_state(&mut r)?,
+        }
+        r.finish()?;
+        *self = next;
+        Ok(())
+    }
+}
+
+impl Plant for AnyPlant {
+    fn measurement(&self) -> Measurement {
+        self.plant().measurement()
+    }
+    fn step(&mut self, command: &Command, forces: &ExternalForces) -> StepReport {
+        self.plant_mut().step(command, forces)
+    }
+    fn timestep(&self) -> f64 {
+        self.plant().timestep()
+    }
+    fn time(&self) -> f64 {
+        self.plant().time()
+    }
+    fn name(&self) -> &'static str {
+        self.plant().name()
+    }
 }

@@ -16,6 +16,7 @@
 
 use super::{ExternalForces, Plant, StepReport};
 use controller::math::{e3, orthonormalize, skew};
+use controller::state::{StateReader, StateWriter};
 use controller::{Command, Measurement};
 use mujoco_plant::{FlightController, RateLoopParams, RigidPhysics, RigidState, VehicleParams};
 use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
@@ -305,6 +306,46 @@ impl RigidPlant {
     /// Cable tension at the start of the last physics step [N].
     pub fn tension(&self) -> f64 {
         self.tension
+    }
+
+    /// The state, the cable's mode, the time, the last tension and saturation, for FMU state
+    /// copies (the slack and re-taut event logs are not included).
+    pub fn save_state(&self, w: &mut StateWriter) {
+        let s = &self.state;
+        w.v3(&s.p_q);
+        w.v3(&s.v_q);
+        w.m3(&s.attitude);
+        w.v3(&s.body_rates);
+        w.v3(&s.p_l);
+        w.v3(&s.v_l);
+        w.v4(&s.rotor_thrusts);
+        w.u8((self.cable == Cable::Slack) as u8);
+        w.f64(self.t);
+        w.f64(self.tension);
+        w.u8(self.saturated as u8);
+    }
+
+    /// Restore what [`RigidPlant::save_state`] wrote, into a plant built from the same
+    /// parameters.
+    pub fn restore_state(&mut self, r: &mut StateReader) -> Result<(), String> {
+        let state = RigidState {
+            p_q: r.v3()?,
+            v_q: r.v3()?,
+            attitude: r.m3()?,
+            body_rates: r.v3()?,
+            p_l: r.v3()?,
+            v_l: r.v3()?,
+            rotor_thrusts: r.v4()?,
+        };
+        let cable = if r.u8()? != 0 {
+            Cable::Slack
+        } else {
+            Cable::Taut
+        };
+        let (t, tension, saturated) = (r.f64()?, r.f64()?, r.u8()? != 0);
+        (self.state, self.cable, self.t, self.tension, self.saturated) =
+            (state, cable, t, tension, saturated);
+        Ok(())
     }
 }
 
