@@ -9,6 +9,8 @@ QSLS := target/release/qsls
 OUT ?= out
 
 FMU := target/fmu/QslsUdeController.fmu
+PLANT_FMU := target/fmu/QslsPlant.fmu
+SSP := target/fmu/qsls-closed-loop.ssp
 
 .PHONY: all build setup test test-without-mujoco demo bench clean fmu
 
@@ -51,9 +53,12 @@ test-without-mujoco:
 demo: fmu
 	$(QSLS) validate --compare --out $(OUT)/validation
 
-# The controller as an FMI 2.0 Co-Simulation FMU; also refreshes the committed modelDescription.xml.
+# The controller and the plant as FMI 2.0 Co-Simulation FMUs (the plant FMU carries MuJoCo), and
+# the closed loop as an SSP; also refreshes the committed modelDescription.xml.
 fmu: build
 	target/release/package-fmu target/release/libqsls_fmu.so $(FMU) modelDescription.xml
+	target/release/package-plant-fmu target/release/libqsls_plant_fmu.so $(MUJOCO_DIR)/libmujoco.so.3.17.0 $(PLANT_FMU)
+	target/release/package-ssp $(FMU) $(PLANT_FMU) $(SSP)
 
 bench:
 	$(CARGO) bench --bench core

@@ -94,6 +94,24 @@ impl TrajectorySpec {
         }
     }
 
+    /// The FMU's flat parameters of this spec (the inverse of [`TrajectorySpec::from_parts`]):
+    /// `(kind, offset, velocity, speed)`, zero where the kind has no such value.
+    pub fn parts(&self) -> (TrajectoryKind, [f64; 3], [f64; 3], f64) {
+        let zero = [0.0; 3];
+        match *self {
+            TrajectorySpec::Hover { position } => (TrajectoryKind::Hover, position, zero, 0.0),
+            TrajectorySpec::Line { start, velocity } => {
+                (TrajectoryKind::Line, start, velocity, 0.0)
+            }
+            TrajectorySpec::Lissajous { v_d, offset } => {
+                (TrajectoryKind::Lissajous, offset, zero, v_d)
+            }
+            TrajectorySpec::FigureEight { v_d, offset } => {
+                (TrajectoryKind::FigureEight, offset, zero, v_d)
+            }
+        }
+    }
+
     /// An error unless every value is finite and a speed is non-negative.
     pub fn validate(&self) -> Result<(), String> {
         let finite3 = |v: &[f64; 3]| v.iter().all(|x| x.is_finite());

@@ -2,12 +2,13 @@
 //! command, and how the law is sampled inside `fmi2DoStep`. No FMI plumbing here.
 
 use crate::variables::{
-    Bind, Causality, Index, ReferenceSource, Variability, Variables, variables,
+    Bind, Causality, Index, InvalidInput, ReferenceSource, Variability, Variables, variables,
 };
 use controller::state::{StateReader, StateWriter};
 use controller::trajectory::feasibility_p;
 use controller::{
-    Controller, LawSpec, Measurement, Trajectory, TrajectoryKind, TrajectoryPoint, TrajectorySpec,
+    ControlError, Controller, LawSpec, Measurement, Trajectory, TrajectoryKind, TrajectoryPoint,
+    TrajectorySpec,
 };
 use nalgebra::Vector3;
 use qsls_fmi::description::ModelInfo;
@@ -149,15 +150,25 @@ impl Model {
         self.t0 = t0;
         self.time = t0;
         self.next_sample = 0;
-        // Outputs after initialisation: the command the first sample will give for these inputs.
+        self.invalid_input()?;
+        // Outputs after initialisation: the command the first sample will give for these
+        // inputs. A master may not have transferred its data yet (inputs at their start values,
+        // or zero): where the inputs are not a measurement, the outputs keep their start values
+        // and the first sample says what is wrong.
         let mut preview = self.clone();
-        preview.sample(t0)?;
-        // (the sample count stays: the preview is not a sample)
-        let outputs: Vec<usize> = (0..self.values.len())
-            .filter(|&i| self.vars.list[i].causality == Causality::Output && i != self.ix().samples)
-            .collect();
-        for i in outputs {
-            self.values[i] = preview.values[i];
+        if preview.sample(t0).is_ok() {
+            // (the sample counts stay: the preview is not a sample)
+            let ix = self.ix();
+            let outputs: Vec<usize> = (0..self.values.len())
+                .filter(|&i| {
+                    self.vars.list[i].causality == Causality::Output
+                        && i != ix.samples
+                        && i != ix.held_samples
+                })
+                .collect();
+            for i in outputs {
+                self.values[i] = preview.values[i];
+            }
         }
         Ok(())
     }
@@ -201,14 +212,32 @@ impl Model {
         })
     }
 
-    /// One control sample at `t`: the law on the current inputs, outputs written.
+    fn invalid_input(&self) -> Result<InvalidInput, String> {
+        InvalidInput::try_from(self.values[self.ix().invalid_input] as i64)
+            .map_err(|e| format!("control.invalid_input = {e}"))
+    }
+
+    /// One control sample at `t`: the law on the current inputs, outputs written. Inputs that
+    /// are not a measurement (a quaternion of norm 0, the load at the quadrotor) are an error,
+    /// or, with `control.invalid_input = hold`, leave the outputs as they were.
     fn sample(&mut self, t: f64) -> Result<(), String> {
-        let m = self.measurement()?;
+        let hold = self.invalid_input()? == InvalidInput::Hold;
+        let held = |model: &mut Self| {
+            let i = model.ix().held_samples;
+            model.values[i] += 1.0;
+            Ok(())
+        };
+        let m = match self.measurement() {
+            Ok(m) => m,
+            Err(_) if hold => return held(self),
+            Err(e) => return Err(e),
+        };
         let reference = self.reference(t)?;
-        let out = self
-            .controller
-            .update(t, &m, &reference)
-            .map_err(|e| format!("control law at t = {t} s: {e}"))?;
+        let out = match self.controller.update(t, &m, &reference) {
+            Ok(out) => out,
+            Err(ControlError::CableDegenerate) if hold => return held(self),
+            Err(e) => return Err(format!("control law at t = {t} s: {e}")),
+        };
         let ix = self.ix();
         let d = &out.diagnostics;
         self.values[ix.thrust] = out.command.thrust;

@@ -93,6 +93,35 @@ impl Choice for ReferenceSource {
 }
 controller::choice_conversions!(ReferenceSource);
 
+/// What a control sample does with inputs that are not a measurement of the system (a
+/// quaternion of norm 0, the load and the quadrotor at the same point), as a co-simulation
+/// master's inputs are before its first data transfer (`control.invalid_input`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum InvalidInput {
+    Error,
+    Hold,
+}
+
+impl Choice for InvalidInput {
+    const WHAT: &'static str = "invalid-input policy";
+    const ALL: &'static [Self] = &[InvalidInput::Error, InvalidInput::Hold];
+    fn name(self) -> &'static str {
+        match self {
+            InvalidInput::Error => "error",
+            InvalidInput::Hold => "hold",
+        }
+    }
+    fn help(self) -> &'static str {
+        match self {
+            InvalidInput::Error => "fmi2DoStep returns fmi2Discard",
+            InvalidInput::Hold => {
+                "the sample keeps the previous command and counts in diagnostics.held_samples"
+            }
+        }
+    }
+}
+controller::choice_conversions!(InvalidInput);
+
 /// Value references of the variables the model reads or writes by name (the law's parameters
 /// go through their [`Bind`]ings instead).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -116,8 +145,10 @@ pub struct Index {
     pub t_x: usize,
     pub max_feasibility_p: usize,
     pub samples: usize,
+    pub held_samples: usize,
     // the FMU's own parameters
     pub control_period: usize,
+    pub invalid_input: usize,
     pub reference_source: usize,
     pub trajectory_kind: usize,
     pub trajectory_speed: usize,
@@ -286,6 +317,18 @@ fn build() -> Variables {
         description: "Control updates performed".into(),
         bind: None,
     });
+    let held_samples = b.push(Variable {
+        name: "diagnostics.held_samples".into(),
+        kind: Kind::Integer,
+        enumeration: None,
+        causality: Output,
+        variability: Discrete,
+        unit: "",
+        start: 0.0,
+        bound: Bound::FINITE,
+        description: "Control samples that held the previous command because the inputs were not a measurement (control.invalid_input = hold)".into(),
+        bind: None,
+    });
     // Parameters of the law: the parameter structs' field tables.
     for f in &ModelParams::FIELDS {
         let desc_model = b.field("model", f, Fixed, Bind::Model(f));
@@ -312,6 +355,13 @@ fn build() -> Variables {
         0.001,
         Bound::positive(1e3),
         "Control period: the law is sampled on the grid startTime + k*period inside each doStep",
+    );
+    let invalid_input = b.choice(
+        "control.invalid_input",
+        "InvalidInput",
+        InvalidInput::Error,
+        "What a sample does with inputs that are no measurement (a zero quaternion, the load at the quadrotor)",
+        None,
     );
     let reference_source = b.choice(
         "reference.source",
@@ -396,7 +446,9 @@ fn build() -> Variables {
         t_x,
         max_feasibility_p,
         samples,
+        held_samples,
         control_period,
+        invalid_input,
         reference_source,
         trajectory_kind,
         trajectory_speed,

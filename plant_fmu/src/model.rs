@@ -8,7 +8,9 @@ use controller::state::{StateReader, StateWriter};
 use controller::{Command, Measurement};
 use nalgebra::Vector3;
 use qsls::disturbance::Disturbances;
+use qsls::plant::analytic::PaperPlant;
 use qsls::plant::{AnyPlant, ExternalForces, Plant, StepReport};
+use qsls::scenario::PlantKind;
 use qsls_fmi::description::ModelInfo;
 pub use qsls_fmi::model::{FmuModel, Phase, StepFailure};
 
@@ -92,10 +94,29 @@ impl PlantModel {
         })
     }
 
+    /// The initial state of `spec`'s plant, without building it (no MuJoCo needed): what the
+    /// outputs show before initialisation, so that a master that reads them before it
+    /// initialises the controller passes it a valid measurement.
+    fn initial_measurement(spec: &PlantSpec) -> Measurement {
+        match spec.plant.kind {
+            PlantKind::Analytic => {
+                PaperPlant::new(spec.plant.model, &spec.initial.state(), spec.dt).measurement()
+            }
+            PlantKind::Rigid | PlantKind::Mujoco => {
+                spec.plant.rigid_initial_state(&spec.initial).measurement()
+            }
+        }
+    }
+
     /// Write the plant's state and last report to the outputs.
     fn write_outputs(&mut self) {
-        let Some(run) = &self.running else { return };
-        let (m, last): (Measurement, StepReport) = (run.plant.measurement(), run.last);
+        let (m, last): (Measurement, StepReport) = match &self.running {
+            Some(run) => (run.plant.measurement(), run.last),
+            None => match self.plant_spec() {
+                Ok(spec) => (Self::initial_measurement(&spec), StepReport::default()),
+                Err(_) => return,
+            },
+        };
         let ix = self.ix();
         self.put3(ix.load_position, m.load_position);
         self.put3(ix.load_velocity, m.load_velocity);
@@ -182,7 +203,7 @@ impl FmuModel for PlantModel {
     }
     fn new() -> Self {
         let vars = variables();
-        PlantModel {
+        let mut model = PlantModel {
             vars,
             values: vars.list.iter().map(|v| v.start).collect(),
             spec: PlantSpec::paper(),
@@ -190,16 +211,21 @@ impl FmuModel for PlantModel {
             t0: 0.0,
             time: 0.0,
             next_step: 0,
-        }
+        };
+        model.write_outputs();
+        model
     }
     fn values(&self) -> &[f64] {
         &self.values
     }
     /// Parameters are all Fixed: only inputs change while running, and they act at the next
-    /// step.
+    /// step. Before initialisation the outputs follow the initial state the parameters set.
     fn apply_set(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
         for (&vr, &v) in vrs.iter().zip(values) {
             self.values[vr as usize] = v;
+        }
+        if self.running.is_none() {
+            self.write_outputs();
         }
         Ok(())
     }
