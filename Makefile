@@ -37,6 +37,7 @@ setup: $(VENV)/.installed $(MUJOCO_LIB)
 
 test: fmu
 	$(CARGO) test --workspace --release
+	$(CARGO) bench --workspace --no-run
 	$(MAKE) test-without-mujoco
 	$(PY) -m pytest -q tests/python
 

@@ -14,7 +14,7 @@ use std::time::Duration;
 
 fn controller_update(c: &mut Criterion) {
     let traj = ConstantSpeed::new(Viviani, 0.5, Vector3::zeros());
-    let plant = PaperPlant::new(ModelParams::default(), &InitialState::default(), H);
+    let plant = PaperPlant::new(ModelParams::default(), &InitialState::default(), 1e-3);
     let m = plant.measurement();
     let reference = traj.sample(1.0);
     let mut ctl = UdeController::new(UdeParams::default());
@@ -44,14 +44,31 @@ fn controller_update(c: &mut Criterion) {
 }
 
 fn plant_step(c: &mut Criterion) {
-    let mut plant = PaperPlant::new(ModelParams::default(), &InitialState::default(), H);
+    let mut plant = PaperPlant::new(ModelParams::default(), &InitialState::default(), 1e-4);
     let cmd = controller::Command {
         thrust: 2.55,
         body_rates: Vector3::new(0.01, -0.02, 0.0),
     };
     let f = ExternalForces::default();
     c.bench_function("plant_step_analytic", |b| {
-        b.iter(|| plant.step(black_box(&cmd), black_box(&f), 1e-4))
+        b.iter(|| plant.step(black_box(&cmd), black_box(&f)))
+    });
+    // the rigid plant (the MuJoCo cross-check) at hover, 1 ms: one physics step
+    let s = qsls::scenario::load("hover", &[]).unwrap();
+    let v = mujoco_plant::VehicleParams::default();
+    let mut rigid = qsls::plant::rigid::RigidPlant::new(
+        v,
+        mujoco_plant::RateLoopParams::default(),
+        1e-3,
+        &s.rigid_initial_state(),
+    )
+    .unwrap();
+    let hover = controller::Command {
+        thrust: 4.0 * v.hover_rotor_thrust(),
+        body_rates: Vector3::zeros(),
+    };
+    c.bench_function("plant_step_rigid", |b| {
+        b.iter(|| rigid.step(black_box(&hover), black_box(&f)))
     });
 }
 
@@ -75,12 +92,12 @@ fn mujoco(c: &mut Criterion) {
         thrust: 4.0 * v.hover_rotor_thrust(),
         body_rates: Vector3::zeros(),
     };
-    let zero = Vector3::zeros();
+    let zero = ExternalForces::default();
     // the same hover state for both: what the plant adds is the rate loop, mixer, forces, readout
     let mut plant =
         MujocoPlant::new(v, RateLoopParams::default(), 1e-3, &s.rigid_initial_state()).unwrap();
     c.bench_function("mujoco_plant_step", |b| {
-        b.iter(|| plant.step(black_box(&cmd), &zero, &zero))
+        b.iter(|| plant.step(black_box(&cmd), &zero))
     });
     let mut bare =
         MujocoPlant::new(v, RateLoopParams::default(), 1e-3, &s.rigid_initial_state()).unwrap();
