@@ -1,44 +1,76 @@
-//! Zip a built FMU library, its `modelDescription.xml`, its documentation and any libraries it
-//! needs beside it into a `.fmu`.
+//! Zip FMU libraries built for one or several platforms, the `modelDescription.xml`, the
+//! documentation and any libraries a binary needs beside it into a `.fmu`; or add a platform's
+//! binary to an existing `.fmu` built elsewhere.
 
-use std::io::Write;
+use std::io::{Read, Write};
 use std::path::Path;
 use zip::write::SimpleFileOptions;
 
+/// The FMI 2.0 platform folder (`binaries/<folder>/`, as fmpy names them) and the library
+/// extension of a Rust target triple; cargo-zigbuild's glibc suffix (`.2.17`) is allowed.
+pub fn platform(target: &str) -> Result<(&'static str, &'static str), String> {
+    let triple = target.split('.').next().unwrap_or(target);
+    let known: [(&str, &str, &str); 7] = [
+        ("x86_64-unknown-linux-gnu", "linux64", "so"),
+        ("aarch64-unknown-linux-gnu", "aarch64-linux", "so"),
+        ("x86_64-pc-windows-msvc", "win64", "dll"),
+        ("x86_64-pc-windows-gnu", "win64", "dll"),
+        ("x86_64-apple-darwin", "darwin64", "dylib"),
+        ("aarch64-apple-darwin", "aarch64-darwin", "dylib"),
+        ("i686-pc-windows-msvc", "win32", "dll"),
+    ];
+    known
+        .iter()
+        .find(|(t, _, _)| *t == triple)
+        .map(|(_, folder, ext)| (*folder, *ext))
+        .ok_or_else(|| {
+            let names: Vec<&str> = known.iter().map(|k| k.0).collect();
+            format!(
+                "unknown target '{target}': no FMI platform folder for it (known: {})",
+                names.join(", ")
+            )
+        })
+}
+
+/// A library for one platform: the target it was built for and the file.
+pub struct Binary<'a> {
+    pub target: &'a str,
+    pub library: &'a Path,
+}
+
 /// What goes into one `.fmu`.
 pub struct FmuFiles<'a> {
-    /// The model identifier (`binaries/linux64/<identifier>.so`).
+    /// The model identifier (`binaries/<platform>/<identifier>.<ext>`).
     pub identifier: &'a str,
-    /// The built library.
-    pub library: &'a Path,
+    /// The libraries, one per platform.
+    pub binaries: &'a [Binary<'a>],
     pub model_description: &'a str,
     pub documentation_html: &'a str,
     /// Further files for `binaries/linux64/`, by the name they get there (e.g. the MuJoCo
-    /// library the plant FMU loads through its `$ORIGIN` rpath).
-    pub extra_binaries: &'a [(&'a str, &'a Path)],
+    /// library the plant FMU loads through its `$ORIGIN` run path).
+    pub extra_linux64: &'a [(&'a str, &'a Path)],
 }
 
-/// Write the `.fmu` at `out`; an error names the file that could not be read or written.
-pub fn write_fmu(out: &Path, f: &FmuFiles) -> Result<(), String> {
-    let read = |p: &Path| std::fs::read(p).map_err(|e| format!("cannot read {}: {e}", p.display()));
-    let mut entries: Vec<(String, Vec<u8>)> = vec![
-        (
-            "modelDescription.xml".into(),
-            f.model_description.as_bytes().to_vec(),
-        ),
-        (
-            format!("binaries/linux64/{}.so", f.identifier),
-            read(f.library)
-                .map_err(|e| format!("{e} (build it with `cargo build --release --workspace`)"))?,
-        ),
-        (
-            "documentation/index.html".into(),
-            f.documentation_html.as_bytes().to_vec(),
-        ),
-    ];
-    for (name, path) in f.extra_binaries {
-        entries.push((format!("binaries/linux64/{name}"), read(path)?));
+fn read(p: &Path) -> Result<Vec<u8>, String> {
+    std::fs::read(p).map_err(|e| format!("cannot read {}: {e}", p.display()))
+}
+
+/// The entries for the binaries: `binaries/<platform>/<identifier>.<ext>`; an error for an
+/// unknown target or two libraries for one platform.
+fn binary_entries(identifier: &str, binaries: &[Binary]) -> Result<Vec<(String, Vec<u8>)>, String> {
+    let mut out: Vec<(String, Vec<u8>)> = Vec::new();
+    for b in binaries {
+        let (folder, ext) = platform(b.target)?;
+        let name = format!("binaries/{folder}/{identifier}.{ext}");
+        if out.iter().any(|(n, _)| *n == name) {
+            return Err(format!("two libraries for the platform {folder}"));
+        }
+        out.push((name, read(b.library)?));
     }
+    Ok(out)
+}
+
+fn write_zip(out: &Path, entries: Vec<(String, Vec<u8>)>) -> Result<(), String> {
     if let Some(dir) = out.parent() {
         std::fs::create_dir_all(dir)
             .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
@@ -56,4 +88,163 @@ pub fn write_fmu(out: &Path, f: &FmuFiles) -> Result<(), String> {
     }
     zip.finish().map_err(|e| e.to_string())?;
     Ok(())
+}
+
+/// Write the `.fmu` at `out`; an error names the file that could not be read or written.
+pub fn write_fmu(out: &Path, f: &FmuFiles) -> Result<(), String> {
+    if f.binaries.is_empty() {
+        return Err("no library to package (give at least one)".into());
+    }
+    let mut entries: Vec<(String, Vec<u8>)> = vec![(
+        "modelDescription.xml".into(),
+        f.model_description.as_bytes().to_vec(),
+    )];
+    entries.extend(binary_entries(f.identifier, f.binaries)?);
+    for (name, path) in f.extra_linux64 {
+        entries.push((format!("binaries/linux64/{name}"), read(path)?));
+    }
+    entries.push((
+        "documentation/index.html".into(),
+        f.documentation_html.as_bytes().to_vec(),
+    ));
+    write_zip(out, entries)
+}
+
+/// Add (or replace) platform binaries in the existing `.fmu` at `fmu`, keeping everything else:
+/// how a binary built on another machine joins the others. The identifier is read from the
+/// FMU's `modelDescription.xml`.
+pub fn add_binaries(fmu: &Path, binaries: &[Binary]) -> Result<(), String> {
+    let file = std::fs::File::open(fmu).map_err(|e| format!("cannot open {}: {e}", fmu.display()))?;
+    let mut zip = zip::ZipArchive::new(file).map_err(|e| format!("{}: {e}", fmu.display()))?;
+    let mut entries: Vec<(String, Vec<u8>)> = Vec::new();
+    for i in 0..zip.len() {
+        let mut e = zip.by_index(i).map_err(|e| e.to_string())?;
+        let mut data = Vec::new();
+        e.read_to_end(&mut data).map_err(|e| e.to_string())?;
+        entries.push((e.name().to_string(), data));
+    }
+    let xml = entries
+        .iter()
+        .find(|(n, _)| n == "modelDescription.xml")
+        .map(|(_, d)| String::from_utf8_lossy(d).to_string())
+        .ok_or_else(|| format!("{} has no modelDescription.xml", fmu.display()))?;
+    let key = "modelIdentifier=\"";
+    let at = xml
+        .find(key)
+        .ok_or_else(|| format!("{}: no modelIdentifier in its modelDescription.xml", fmu.display()))?
+        + key.len();
+    let identifier = xml[at..at + xml[at..].find('"').unwrap_or(0)].to_string();
+    for (name, data) in binary_entries(&identifier, binaries)? {
+        entries.retain(|(n, _)| *n != name);
+        entries.push((name, data));
+    }
+    write_zip(fmu, entries)
+}
+
+/// The command line both packagers take:
+///
+/// ```text
+/// package-fmu OUT_FMU [--description-copy PATH] --add-binary TARGET LIB [--add-binary TARGET LIB ...]
+/// package-fmu --into EXISTING_FMU --add-binary TARGET LIB [...]
+/// ```
+#[derive(Debug, Default, PartialEq)]
+pub struct PackageArgs {
+    /// A new `.fmu` to write.
+    pub out: Option<String>,
+    /// An existing `.fmu` to add the binaries to.
+    pub into: Option<String>,
+    /// Where to write a copy of `modelDescription.xml` (the committed one).
+    pub description_copy: Option<String>,
+    /// `(target, library)` pairs.
+    pub binaries: Vec<(String, String)>,
+    /// Options a packager adds (e.g. `--mujoco LIB`), by name.
+    pub extra: Vec<(String, String)>,
+}
+
+impl PackageArgs {
+    /// Parse `args`; `extra` names the further `--option VALUE`s this packager takes.
+    pub fn parse(args: &[String], extra: &[&str], usage: &str) -> Result<Self, String> {
+        let mut a = PackageArgs::default();
+        let mut it = args.iter();
+        while let Some(arg) = it.next() {
+            let mut value = |what: &str| {
+                it.next()
+                    .cloned()
+                    .ok_or_else(|| format!("{arg} needs {what}\n{usage}"))
+            };
+            match arg.as_str() {
+                "--add-binary" => {
+                    let target = value("a target and a library")?;
+                    let lib = value("a library after the target")?;
+                    platform(&target)?;
+                    a.binaries.push((target, lib));
+                }
+                "--into" => a.into = Some(value("an existing .fmu")?),
+                "--description-copy" => a.description_copy = Some(value("a path")?),
+                opt if opt.starts_with("--") && extra.contains(&&opt[2..]) => {
+                    let v = value("a value")?;
+                    a.extra.push((opt[2..].to_string(), v));
+                }
+                opt if opt.starts_with("--") => {
+                    return Err(format!("unknown option {opt}\n{usage}"));
+                }
+                path if a.out.is_none() => a.out = Some(path.to_string()),
+                path => return Err(format!("unexpected argument {path}\n{usage}")),
+            }
+        }
+        if a.out.is_some() == a.into.is_some() {
+            return Err(format!("give either OUT_FMU or --into EXISTING_FMU\n{usage}"));
+        }
+        if a.binaries.is_empty() {
+            return Err(format!("give at least one --add-binary TARGET LIB\n{usage}"));
+        }
+        Ok(a)
+    }
+
+    /// The binaries as [`Binary`]s.
+    pub fn binaries(&self) -> Vec<Binary<'_>> {
+        self.binaries
+            .iter()
+            .map(|(t, l)| Binary {
+                target: t,
+                library: Path::new(l),
+            })
+            .collect()
+    }
+
+    /// The value of the packager's own option `name`.
+    pub fn extra(&self, name: &str) -> Option<&str> {
+        self.extra
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, v)| v.as_str())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn targets_map_to_fmpys_platform_folders_and_unknown_ones_are_refused() {
+        assert_eq!(platform("x86_64-unknown-linux-gnu.2.17").unwrap(), ("linux64", "so"));
+        assert_eq!(platform("x86_64-pc-windows-msvc").unwrap(), ("win64", "dll"));
+        assert_eq!(platform("aarch64-apple-darwin").unwrap(), ("aarch64-darwin", "dylib"));
+        assert_eq!(platform("x86_64-apple-darwin").unwrap(), ("darwin64", "dylib"));
+        assert_eq!(platform("aarch64-unknown-linux-gnu").unwrap(), ("aarch64-linux", "so"));
+        let e = platform("riscv64gc-unknown-linux-gnu").unwrap_err();
+        assert!(e.contains("unknown target 'riscv64gc-unknown-linux-gnu'") && e.contains("x86_64-pc-windows-msvc"), "{e}");
+    }
+
+    #[test]
+    fn the_command_line_needs_an_output_or_an_existing_fmu_and_a_binary() {
+        let s = |v: &[&str]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>();
+        let a = PackageArgs::parse(&s(&["out.fmu", "--add-binary", "x86_64-unknown-linux-gnu", "a.so"]), &[], "u").unwrap();
+        assert_eq!(a.out.as_deref(), Some("out.fmu"));
+        assert_eq!(a.binaries, vec![("x86_64-unknown-linux-gnu".to_string(), "a.so".to_string())]);
+        assert!(PackageArgs::parse(&s(&["out.fmu"]), &[], "u").unwrap_err().contains("--add-binary"));
+        assert!(PackageArgs::parse(&s(&["--add-binary", "x86_64-unknown-linux-gnu", "a.so"]), &[], "u").is_err());
+        let e = PackageArgs::parse(&s(&["o.fmu", "--add-binary", "sparc-sun-solaris", "a.so"]), &[], "u").unwrap_err();
+        assert!(e.contains("unknown target 'sparc-sun-solaris'"), "{e}");
+    }
 }
