@@ -33,10 +33,18 @@ $(MUJOCO_LIB): $(VENV)/.installed
 	cp "$$($(PY) -c 'import mujoco, os; print(os.path.dirname(mujoco.__file__))')/libmujoco.so.3.17.0" $(MUJOCO_DIR)/
 	ln -sf libmujoco.so.3.17.0 $(MUJOCO_LIB)
 
-setup: $(VENV)/.installed $(MUJOCO_LIB)
+# cargo-zigbuild (pinned), which links the FMU libraries with Zig (the ziglang wheel in the
+# virtualenv) against glibc 2.17, installed into the project's .tools/.
+TOOLS := .tools
+ZIGBUILD := $(TOOLS)/bin/cargo-zigbuild
+$(ZIGBUILD):
+	$(CARGO) install cargo-zigbuild --version 0.25.0 --locked --root $(TOOLS)
+
+setup: $(VENV)/.installed $(MUJOCO_LIB) $(ZIGBUILD)
 
 test: fmu
-	$(CARGO) test --workspace --release
+	QSLS_FMU_LIBRARY="$(CURDIR)/$$(cat $(FMU_LIBDIR))/libqsls_fmu.so" QSLS_PLANT_FMU_LIBRARY="$(CURDIR)/$$(cat $(FMU_LIBDIR))/libqsls_plant_fmu.so" \
+	  $(CARGO) test --workspace --release
 	$(CARGO) bench --workspace --no-run
 	$(MAKE) test-without-mujoco
 	$(PY) -m pytest -q tests/python
@@ -54,11 +62,29 @@ test-without-mujoco:
 demo: fmu
 	$(QSLS) validate --compare --out $(OUT)/validation
 
+# The FMU libraries are linked against glibc 2.17 (cargo zigbuild); if that fails the native
+# ones are packed instead, with a loud warning. FMU_LIBDIR records which.
+ZIG_TARGET := x86_64-unknown-linux-gnu.2.17
+FMU_LIBDIR := target/fmu-libdir
+
 # The controller and the plant as FMI 2.0 Co-Simulation FMUs (the plant FMU carries MuJoCo), and
 # the closed loop as an SSP; also refreshes the committed modelDescription.xml.
 fmu: build
-	target/release/package-fmu target/release/libqsls_fmu.so $(FMU) modelDescription.xml
-	target/release/package-plant-fmu target/release/libqsls_plant_fmu.so $(MUJOCO_DIR)/libmujoco.so.3.17.0 $(PLANT_FMU)
+	@mkdir -p target/fmu
+	@if PATH="$(CURDIR)/$(TOOLS)/bin:$(CURDIR)/$(VENV)/bin:$$PATH" $(CARGO) zigbuild --release --lib \
+	      -p qsls-fmu -p qsls-plant-fmu --target $(ZIG_TARGET); then \
+	  echo "target/x86_64-unknown-linux-gnu/release" > $(FMU_LIBDIR); echo "$(ZIG_TARGET)" > $(FMU_LIBDIR).target; \
+	else \
+	  echo "################################################################################" >&2; \
+	  echo "## WARNING: cargo zigbuild failed. The FMUs are packed with the NATIVE libraries," >&2; \
+	  echo "## which need glibc $$(ldd --version | head -1 | awk '{print $$NF}') or newer, NOT the 2.17 floor." >&2; \
+	  echo "################################################################################" >&2; \
+	  echo "target/release" > $(FMU_LIBDIR); echo "x86_64-unknown-linux-gnu" > $(FMU_LIBDIR).target; \
+	fi
+	target/release/package-fmu $(FMU) --description-copy modelDescription.xml \
+	  --add-binary "$$(cat $(FMU_LIBDIR).target)" "$$(cat $(FMU_LIBDIR))/libqsls_fmu.so"
+	target/release/package-plant-fmu $(PLANT_FMU) --mujoco $(MUJOCO_DIR)/libmujoco.so.3.17.0 \
+	  --add-binary "$$(cat $(FMU_LIBDIR).target)" "$$(cat $(FMU_LIBDIR))/libqsls_plant_fmu.so"
 	target/release/package-ssp $(FMU) $(PLANT_FMU) $(SSP)
 
 bench:
@@ -66,4 +92,4 @@ bench:
 
 clean:
 	$(CARGO) clean
-	rm -rf $(OUT) $(VENV)
+	rm -rf $(OUT) $(VENV) $(TOOLS)

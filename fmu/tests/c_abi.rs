@@ -20,12 +20,17 @@ const DISCARD: c_int = 2;
 const ERROR: c_int = 3;
 const H: f64 = 1e-3;
 
-/// The cdylib of this very source tree: `cargo test` does not build cdylibs, so the first test
-/// to ask builds it (a no-op when it is up to date) with the test's own cargo and profile.
+/// The cdylib of this very source tree: the one `QSLS_FMU_LIBRARY` names (`make test` passes
+/// the library it packed into the FMU, linked against glibc 2.17), else the test builds it (a
+/// no-op when it is up to date) with its own cargo and profile.
 fn library_path() -> PathBuf {
     static BUILT: std::sync::OnceLock<Result<PathBuf, String>> = std::sync::OnceLock::new();
     BUILT
         .get_or_init(|| {
+            if let Ok(path) = std::env::var("QSLS_FMU_LIBRARY") {
+                eprintln!("testing the FMU library {path}");
+                return Ok(PathBuf::from(path));
+            }
             // tests run from target/<profile>/deps/
             let exe = std::env::current_exe().unwrap();
             let dir = exe.parent().unwrap().parent().unwrap().to_path_buf();

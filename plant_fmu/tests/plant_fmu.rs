@@ -20,18 +20,26 @@ fn fmu_binaries() -> PathBuf {
     static BUILT: std::sync::OnceLock<Result<PathBuf, String>> = std::sync::OnceLock::new();
     BUILT
         .get_or_init(|| {
-            let exe = std::env::current_exe().unwrap();
-            let target = exe.parent().unwrap().parent().unwrap().to_path_buf();
-            let mut cmd = std::process::Command::new(env!("CARGO"));
-            cmd.args(["build", "--quiet", "-p", "qsls-plant-fmu", "--lib"]);
-            if target.ends_with("release") {
-                cmd.arg("--release");
-            }
-            let status = cmd.status().map_err(|e| format!("cannot run cargo: {e}"))?;
-            let so = target.join("libqsls_plant_fmu.so");
-            if !status.success() || !so.exists() {
-                return Err(format!("building {} failed", so.display()));
-            }
+            // the library `make test` packed (QSLS_PLANT_FMU_LIBRARY), else this tree's, built
+            let so = match std::env::var("QSLS_PLANT_FMU_LIBRARY") {
+                Ok(path) => PathBuf::from(path),
+                Err(_) => {
+                    let exe = std::env::current_exe().unwrap();
+                    let target = exe.parent().unwrap().parent().unwrap().to_path_buf();
+                    let mut cmd = std::process::Command::new(env!("CARGO"));
+                    cmd.args(["build", "--quiet", "-p", "qsls-plant-fmu", "--lib"]);
+                    if target.ends_with("release") {
+                        cmd.arg("--release");
+                    }
+                    let status = cmd.status().map_err(|e| format!("cannot run cargo: {e}"))?;
+                    let so = target.join("libqsls_plant_fmu.so");
+                    if !status.success() || !so.exists() {
+                        return Err(format!("building {} failed", so.display()));
+                    }
+                    so
+                }
+            };
+            eprintln!("testing the plant FMU library {}", so.display());
             let dir = std::env::temp_dir().join(format!("qsls-plant-fmu-{}", std::process::id()));
             std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
             let mujoco = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
