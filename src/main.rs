@@ -85,6 +85,24 @@ enum Cmd {
         seed: u64,
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Run only the runs with `index % N == K` and write DIR/sweep-shard-K-of-N.json
+        /// (merge the shards with `qsls sweep-merge`).
+        #[arg(long, value_name = "K/N", conflicts_with = "shard_from_env")]
+        shard: Option<qsls::sweep::Shard>,
+        /// Take the shard from a job array: SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT, or
+        /// JOB_COMPLETION_INDEX and QSLS_SHARD_COUNT (a Kubernetes Indexed Job).
+        #[arg(long)]
+        shard_from_env: bool,
+    },
+    /// Merge the shards of a sharded sweep (every DIR/sweep-shard-*.json) into the sweep.json
+    /// and histogram.png the unsharded sweep writes. Refuses shards of different sweeps, a
+    /// missing or a duplicate shard, naming it (exit code 2).
+    SweepMerge {
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// Output folder [default: the first DIR].
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Re-plot a run from DIR/timeseries.csv (and DIR/summary.json for the window).
     Plot { dir: PathBuf },
@@ -112,6 +130,9 @@ enum Cmd {
         sets: Vec<String>,
         #[command(flatten)]
         fly: Fly,
+        /// Write every N-th control step to timeseries.csv (the summary is over all of them).
+        #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
+        log_every: u64,
     },
 }
 
@@ -137,7 +158,23 @@ fn main() -> ExitCode {
             sets,
             seed,
             out,
-        } => sweep(&scenario, runs, &varies, fly, &sets, seed, out),
+            shard,
+            shard_from_env,
+        } => {
+            let shard = if shard_from_env {
+                match qsls::sweep::Shard::from_env() {
+                    Ok(s) => Some(s),
+                    Err(e) => {
+                        eprintln!("error: {e}");
+                        return ExitCode::from(2);
+                    }
+                }
+            } else {
+                shard
+            };
+            sweep(&scenario, runs, &varies, fly, &sets, seed, out, shard)
+        }
+        Cmd::SweepMerge { dirs, out } => sweep_merge(&dirs, out),
         Cmd::Plot { dir } => plot(&dir),
         Cmd::Mjcf {
             out,
@@ -149,7 +186,8 @@ fn main() -> ExitCode {
             out,
             sets,
             fly,
-        } => run(&scenario, out, &sets, fly),
+            log_every,
+        } => run(&scenario, out, &sets, fly, log_every as usize),
     };
     match outcome {
         Ok(code) => code,
@@ -194,6 +232,7 @@ fn validate(out: &Path, fly: Fly, compare: bool) -> Outcome {
     })
 }
 
+#[allow(clippy::too_many_arguments)]
 fn sweep(
     which: &str,
     runs: usize,
@@ -202,15 +241,62 @@ fn sweep(
     sets: &[String],
     seed: u64,
     out: Option<PathBuf>,
+    shard: Option<qsls::sweep::Shard>,
 ) -> Outcome {
-    let s = qsls::sweep::sweep(which, runs, varies, sets, &fly.overrides(), seed, true)
-        .map_err(Failure::BadInput)?;
     let dir = out.unwrap_or_else(|| PathBuf::from("out").join(format!("sweep-{which}")));
+    let overrides = fly.overrides();
+    if let Some(shard) = shard {
+        let (identity, timing, runs) = qsls::sweep::run_runs(
+            which,
+            runs,
+            varies,
+            sets,
+            &overrides,
+            seed,
+            Some(shard),
+            true,
+        )
+        .map_err(Failure::BadInput)?;
+        let n = runs.len();
+        let path = qsls::sweep::write_shard(
+            &dir,
+            &qsls::sweep::SweepShard {
+                sweep: identity,
+                shard,
+                timing,
+                runs,
+            },
+        )
+        .map_err(Failure::Other)?;
+        say(&format!(
+            "shard {} of {}: {n} runs -> {}\n",
+            shard.index,
+            shard.count,
+            path.display()
+        ))?;
+        return Ok(ExitCode::SUCCESS);
+    }
+    let s = qsls::sweep::sweep(which, runs, varies, sets, &overrides, seed, true)
+        .map_err(Failure::BadInput)?;
     qsls::sweep::write(&dir, &s)
         .map_err(|e| Failure::Other(format!("cannot write {}: {e}", dir.display())))?;
     say(&qsls::sweep::summary_table(&s))?;
     say(&format!(
         "-> {0}/sweep.json, {0}/histogram.png\n",
+        dir.display()
+    ))?;
+    Ok(ExitCode::SUCCESS)
+}
+
+fn sweep_merge(dirs: &[PathBuf], out: Option<PathBuf>) -> Outcome {
+    let s = qsls::sweep::merge(dirs).map_err(Failure::BadInput)?;
+    let dir = out.unwrap_or_else(|| dirs[0].clone());
+    qsls::sweep::write(&dir, &s)
+        .map_err(|e| Failure::Other(format!("cannot write {}: {e}", dir.display())))?;
+    say(&qsls::sweep::summary_table(&s))?;
+    say(&format!(
+        "merged {} runs -> {1}/sweep.json, {1}/histogram.png\n",
+        s.runs.len(),
         dir.display()
     ))?;
     Ok(ExitCode::SUCCESS)
@@ -258,11 +344,11 @@ fn mjcf(out: &Path, which: &str, sets: &[String]) -> Outcome {
     Ok(ExitCode::SUCCESS)
 }
 
-fn run(which: &str, out: Option<PathBuf>, sets: &[String], fly: Fly) -> Outcome {
+fn run(which: &str, out: Option<PathBuf>, sets: &[String], fly: Fly, log_every: usize) -> Outcome {
     let s = scenario::load_with(which, sets, &fly.overrides()).map_err(Failure::BadInput)?;
     let run = s.run().map_err(Failure::BadInput)?;
     let dir = out.unwrap_or_else(|| PathBuf::from("out").join(&s.name));
-    qsls::output::write_run(&dir, &run)
+    qsls::output::write_run(&dir, &run, log_every)
         .map_err(|e| Failure::Other(format!("cannot write to {}: {e}", dir.display())))?;
     let m = &run.summary;
     say(&format!(

@@ -147,27 +147,32 @@ pub fn columns_of(samples: &[Sample]) -> Vec<Column> {
     )
 }
 
-pub fn write_timeseries(path: &Path, samples: &[Sample]) -> std::io::Result<()> {
+/// Write every `every`-th sample (from the first) as CSV rows, floats in their shortest
+/// round-trip form (the `ryu` crate: the same numbers as `{}` prints, written without the
+/// formatting machinery, which cost ~61,000 instructions a row).
+pub fn write_timeseries(path: &Path, samples: &[Sample], every: usize) -> std::io::Result<()> {
     let cols = columns_of(samples);
     let mut w = std::io::BufWriter::new(std::fs::File::create(path)?);
     let header: Vec<&str> = cols.iter().map(|c| c.0.as_str()).collect();
     writeln!(w, "{}", header.join(","))?;
-    for s in samples {
+    let mut number = ryu::Buffer::new();
+    for s in samples.iter().step_by(every.max(1)) {
         for (i, (_, f)) in cols.iter().enumerate() {
             if i > 0 {
                 w.write_all(b",")?;
             }
-            write!(w, "{}", f(s))?;
+            w.write_all(number.format(f(s)).as_bytes())?;
         }
         w.write_all(b"\n")?;
     }
     w.flush()
 }
 
-/// Write `timeseries.csv` and `summary.json` into `dir` (created if missing).
-pub fn write_run(dir: &Path, out: &RunOutput) -> std::io::Result<()> {
+/// Write `timeseries.csv` (every `every`-th control step) and `summary.json` into `dir`
+/// (created if missing). The summary is over every step whatever `every` is.
+pub fn write_run(dir: &Path, out: &RunOutput, every: usize) -> std::io::Result<()> {
     std::fs::create_dir_all(dir)?;
-    write_timeseries(&dir.join("timeseries.csv"), &out.samples)?;
+    write_timeseries(&dir.join("timeseries.csv"), &out.samples, every)?;
     let json = serde_json::to_string_pretty(&out.summary).map_err(std::io::Error::other)?;
     std::fs::write(dir.join("summary.json"), json + "\n")
 }

@@ -8,11 +8,11 @@ use plotters::prelude::*;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// `key=lo..hi`: draw `key` uniformly in `[lo, hi]`.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Vary {
     pub key: String,
     pub lo: f64,
@@ -46,7 +46,7 @@ impl std::str::FromStr for Vary {
 }
 
 /// One run of a sweep.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct SweepRun {
     pub index: usize,
     /// The disturbance (and sensing) seed.
@@ -61,8 +61,9 @@ pub struct SweepRun {
     pub failed: bool,
 }
 
-/// Statistics over the runs that did not fail.
-#[derive(Clone, Debug, Serialize)]
+/// Statistics over the runs that did not fail (deterministic: the same for a sweep run at once
+/// or in shards and merged).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct SweepStats {
     pub runs: usize,
     pub failures: usize,
@@ -71,17 +72,115 @@ pub struct SweepStats {
     pub p95_mean_load_error_m: f64,
     pub max_mean_load_error_m: f64,
     pub min_tension_n: f64,
+}
+
+/// How long it took (not part of the results).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct SweepTiming {
+    /// Wall time [s]: of this process, or, merged, the sum over the shards.
     pub wall_time_s: f64,
+    /// Runs per second of wall time.
     pub runs_per_second: f64,
 }
 
-#[derive(Clone, Debug, Serialize)]
-pub struct Sweep {
+/// What makes two sweeps (or two shards) the same sweep.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct SweepIdentity {
     pub scenario: String,
     pub controller: String,
     pub plant: String,
+    /// Seed of the sweep; each run's seed derives from it and the run's index.
+    pub seed: u64,
+    /// Runs in the whole sweep.
+    pub runs: usize,
     pub varies: Vec<Vary>,
+    /// The fixed `--set`s.
+    pub sets: Vec<String>,
+}
+
+/// `sweep.json`.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Sweep {
+    #[serde(flatten)]
+    pub identity: SweepIdentity,
     pub stats: SweepStats,
+    pub timing: SweepTiming,
+    pub runs: Vec<SweepRun>,
+}
+
+/// Which part of a sweep a process runs: the runs with `index % count == index_of_shard`.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
+pub struct Shard {
+    pub index: usize,
+    pub count: usize,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+    /// `K/N`, `0 <= K < N`.
+    fn from_str(s: &str) -> Result<Self, String> {
+        let bad = || format!("--shard '{s}': expected K/N with 0 <= K < N, e.g. 0/4");
+        let (k, n) = s.split_once('/').ok_or_else(bad)?;
+        let (index, count) = (
+            k.trim().parse::<usize>().map_err(|_| bad())?,
+            n.trim().parse::<usize>().map_err(|_| bad())?,
+        );
+        Shard::new(index, count).map_err(|_| bad())
+    }
+}
+
+impl Shard {
+    pub fn new(index: usize, count: usize) -> Result<Self, String> {
+        if count == 0 || index >= count {
+            return Err(format!("shard {index} of {count}: need 0 <= K < N"));
+        }
+        Ok(Shard { index, count })
+    }
+
+    /// The shard a cluster's job array gives this process: `SLURM_ARRAY_TASK_ID` and
+    /// `SLURM_ARRAY_TASK_COUNT` (Slurm), or `JOB_COMPLETION_INDEX` (a Kubernetes Indexed Job)
+    /// with `QSLS_SHARD_COUNT` (set in the manifest to its `completions`).
+    pub fn from_env() -> Result<Self, String> {
+        let var = |k: &str| std::env::var(k).ok();
+        let num = |k: &str, v: String| {
+            v.trim()
+                .parse::<usize>()
+                .map_err(|_| format!("{k}='{v}' is not a whole number"))
+        };
+        let (index, count) = match (var("SLURM_ARRAY_TASK_ID"), var("JOB_COMPLETION_INDEX")) {
+            (Some(id), _) => (
+                num("SLURM_ARRAY_TASK_ID", id)?,
+                num(
+                    "SLURM_ARRAY_TASK_COUNT",
+                    var("SLURM_ARRAY_TASK_COUNT").ok_or("SLURM_ARRAY_TASK_ID is set but SLURM_ARRAY_TASK_COUNT is not")?,
+                )?,
+            ),
+            (None, Some(id)) => (
+                num("JOB_COMPLETION_INDEX", id)?,
+                num(
+                    "QSLS_SHARD_COUNT",
+                    var("QSLS_SHARD_COUNT").ok_or("JOB_COMPLETION_INDEX is set but QSLS_SHARD_COUNT (the Job's completions) is not")?,
+                )?,
+            ),
+            (None, None) => {
+                return Err("--shard-from-env: neither SLURM_ARRAY_TASK_ID nor JOB_COMPLETION_INDEX is set".into());
+            }
+        };
+        Shard::new(index, count)
+    }
+
+    /// `sweep-shard-K-of-N.json`.
+    pub fn file_name(&self) -> String {
+        format!("sweep-shard-{}-of-{}.json", self.index, self.count)
+    }
+}
+
+/// `sweep-shard-K-of-N.json`: one shard's runs.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct SweepShard {
+    pub sweep: SweepIdentity,
+    pub shard: Shard,
+    pub timing: SweepTiming,
     pub runs: Vec<SweepRun>,
 }
 
@@ -92,7 +191,123 @@ fn quantile(sorted: &[f64], q: f64) -> f64 {
     sorted[((sorted.len() - 1) as f64 * q).round() as usize]
 }
 
-/// Run the sweep (`sets` apply to every run before the drawn values).
+/// The statistics of a whole sweep's runs (in index order).
+pub fn stats(runs: &[SweepRun]) -> SweepStats {
+    let mut ok: Vec<f64> = runs
+        .iter()
+        .filter(|r| !r.failed)
+        .map(|r| r.mean_load_error_m)
+        .collect();
+    ok.sort_by(f64::total_cmp);
+    SweepStats {
+        runs: runs.len(),
+        failures: runs.iter().filter(|r| r.failed).count(),
+        failed_seeds: runs.iter().filter(|r| r.failed).map(|r| r.seed).collect(),
+        median_mean_load_error_m: quantile(&ok, 0.5),
+        p95_mean_load_error_m: quantile(&ok, 0.95),
+        max_mean_load_error_m: ok.last().copied().unwrap_or(f64::NAN),
+        min_tension_n: runs
+            .iter()
+            .map(|r| r.min_tension_n)
+            .fold(f64::INFINITY, f64::min),
+    }
+}
+
+/// Run the sweep's runs (all of them, or the shard's), in parallel (`sets` apply to every run
+/// before the drawn values). An error for a bad scenario, key or value, or `runs = 0`.
+#[allow(clippy::too_many_arguments)]
+pub fn run_runs(
+    name: &str,
+    runs: usize,
+    varies: &[Vary],
+    sets: &[String],
+    overrides: &Overrides,
+    base_seed: u64,
+    shard: Option<Shard>,
+    progress: bool,
+) -> Result<(SweepIdentity, SweepTiming, Vec<SweepRun>), String> {
+    if runs == 0 {
+        return Err("--runs must be at least 1".into());
+    }
+    let base = scenario::load_with(name, sets, overrides)?;
+    let identity = SweepIdentity {
+        scenario: name.to_string(),
+        controller: base.controller.kind.name().to_string(),
+        plant: base.plant.kind.name().to_string(),
+        seed: base_seed,
+        runs,
+        varies: varies.to_vec(),
+        sets: sets.to_vec(),
+    };
+    let indices: Vec<usize> = (0..runs)
+        .filter(|i| shard.is_none_or(|s| i % s.count == s.index))
+        .collect();
+    let start = std::time::Instant::now();
+    let bar = if progress {
+        ProgressBar::new(indices.len() as u64)
+    } else {
+        ProgressBar::hidden()
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} runs [{elapsed} < {eta}]")
+            .map_err(|e| e.to_string())?,
+    );
+    let results: Vec<Result<SweepRun, String>> = indices
+        .into_par_iter()
+        .map(|i| {
+            let r = one_run(name, i, varies, sets, overrides, base_seed);
+            bar.inc(1);
+            r
+        })
+        .collect();
+    bar.finish_and_clear();
+    let out: Vec<SweepRun> = results.into_iter().collect::<Result<_, _>>()?;
+    let wall = start.elapsed().as_secs_f64();
+    let timing = SweepTiming {
+        wall_time_s: wall,
+        runs_per_second: out.len() as f64 / wall,
+    };
+    Ok((identity, timing, out))
+}
+
+/// Run `i` of a sweep: its seeds and drawn values follow from the sweep's seed and `i` alone.
+fn one_run(
+    name: &str,
+    i: usize,
+    varies: &[Vary],
+    sets: &[String],
+    overrides: &Overrides,
+    base_seed: u64,
+) -> Result<SweepRun, String> {
+    let seed = base_seed.wrapping_mul(1_000_003).wrapping_add(i as u64);
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let values: Vec<f64> = varies
+        .iter()
+        .map(|v| v.lo + (v.hi - v.lo) * rng.random::<f64>())
+        .collect();
+    let mut run_sets = sets.to_vec();
+    run_sets.push(format!("disturbance.seed={seed}"));
+    run_sets.push(format!("sensing.seed={}", seed ^ 0x5eed));
+    for (v, x) in varies.iter().zip(&values) {
+        run_sets.push(format!("{}={x}", v.key));
+    }
+    let s = scenario::load_with(name, &run_sets, overrides)?;
+    let out = s.run()?;
+    let m = &out.summary;
+    let taut_model = s.plant.kind == scenario::PlantKind::Analytic;
+    let failed = m.diverged || (taut_model && !(m.min_tension_whole_run_n > 0.0));
+    Ok(SweepRun {
+        index: i,
+        seed,
+        values,
+        mean_load_error_m: m.mean_load_error_m,
+        min_tension_n: m.min_tension_whole_run_n,
+        diverged: m.diverged,
+        failed,
+    })
+}
+
+/// Run the whole sweep.
 pub fn sweep(
     name: &str,
     runs: usize,
@@ -102,83 +317,132 @@ pub fn sweep(
     base_seed: u64,
     progress: bool,
 ) -> Result<Sweep, String> {
-    let base = scenario::load_with(name, sets, overrides)?;
-    let start = std::time::Instant::now();
-    let bar = if progress {
-        ProgressBar::new(runs as u64)
-    } else {
-        ProgressBar::hidden()
-    };
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} runs [{elapsed} < {eta}]")
-            .map_err(|e| e.to_string())?,
-    );
-    let results: Vec<Result<SweepRun, String>> = (0..runs)
-        .into_par_iter()
-        .map(|i| {
-            let seed = base_seed.wrapping_mul(1_000_003).wrapping_add(i as u64);
-            let mut rng = ChaCha8Rng::seed_from_u64(seed);
-            let values: Vec<f64> = varies
-                .iter()
-                .map(|v| v.lo + (v.hi - v.lo) * rng.random::<f64>())
-                .collect();
-            let mut run_sets = sets.to_vec();
-            run_sets.push(format!("disturbance.seed={seed}"));
-            run_sets.push(format!("sensing.seed={}", seed ^ 0x5eed));
-            for (v, x) in varies.iter().zip(&values) {
-                run_sets.push(format!("{}={x}", v.key));
-            }
-            let s = scenario::load_with(name, &run_sets, overrides)?;
-            let out = s.run()?;
-            bar.inc(1);
-            let m = &out.summary;
-            let taut_model = s.plant.kind == scenario::PlantKind::Analytic;
-            let failed = m.diverged || (taut_model && !(m.min_tension_whole_run_n > 0.0));
-            Ok(SweepRun {
-                index: i,
-                seed,
-                values,
-                mean_load_error_m: m.mean_load_error_m,
-                min_tension_n: m.min_tension_whole_run_n,
-                diverged: m.diverged,
-                failed,
-            })
-        })
-        .collect();
-    bar.finish_and_clear();
-    let runs_out: Vec<SweepRun> = results.into_iter().collect::<Result<_, _>>()?;
-    let wall = start.elapsed().as_secs_f64();
-    let mut ok: Vec<f64> = runs_out
-        .iter()
-        .filter(|r| !r.failed)
-        .map(|r| r.mean_load_error_m)
-        .collect();
-    ok.sort_by(f64::total_cmp);
-    let stats = SweepStats {
-        runs,
-        failures: runs_out.iter().filter(|r| r.failed).count(),
-        failed_seeds: runs_out
-            .iter()
-            .filter(|r| r.failed)
-            .map(|r| r.seed)
-            .collect(),
-        median_mean_load_error_m: quantile(&ok, 0.5),
-        p95_mean_load_error_m: quantile(&ok, 0.95),
-        max_mean_load_error_m: ok.last().copied().unwrap_or(f64::NAN),
-        min_tension_n: runs_out
-            .iter()
-            .map(|r| r.min_tension_n)
-            .fold(f64::INFINITY, f64::min),
-        wall_time_s: wall,
-        runs_per_second: runs as f64 / wall,
-    };
+    let (identity, timing, runs) = run_runs(
+        name, runs, varies, sets, overrides, base_seed, None, progress,
+    )?;
     Ok(Sweep {
-        scenario: name.to_string(),
-        controller: base.controller.kind.name().to_string(),
-        plant: base.plant.kind.name().to_string(),
-        varies: varies.to_vec(),
-        stats,
-        runs: runs_out,
+        identity,
+        stats: stats(&runs),
+        timing,
+        runs,
+    })
+}
+
+/// Write one shard's `sweep-shard-K-of-N.json` into `dir`; returns its path.
+pub fn write_shard(dir: &Path, s: &SweepShard) -> Result<std::path::PathBuf, String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let path = dir.join(s.shard.file_name());
+    std::fs::write(
+        &path,
+        serde_json::to_string_pretty(s).map_err(|e| e.to_string())? + "\n",
+    )
+    .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    Ok(path)
+}
+
+/// Merge the shards found in `dirs` (every `sweep-shard-*.json`) into the sweep they are parts
+/// of. Refused, naming the file: shards of different sweeps (scenario, seed, ranges, runs, N),
+/// a shard missing, a shard twice.
+pub fn merge(dirs: &[std::path::PathBuf]) -> Result<Sweep, String> {
+    let mut shards: Vec<(std::path::PathBuf, SweepShard)> = Vec::new();
+    for dir in dirs {
+        let entries =
+            std::fs::read_dir(dir).map_err(|e| format!("cannot read {}: {e}", dir.display()))?;
+        let mut paths: Vec<_> = entries
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| {
+                p.file_name()
+                    .and_then(|n| n.to_str())
+                    .is_some_and(|n| n.starts_with("sweep-shard-") && n.ends_with(".json"))
+            })
+            .collect();
+        paths.sort();
+        for p in paths {
+            let text = std::fs::read_to_string(&p)
+                .map_err(|e| format!("cannot read {}: {e}", p.display()))?;
+            let shard: SweepShard = serde_json::from_str(&text)
+                .map_err(|e| format!("{}: not a sweep shard: {e}", p.display()))?;
+            shards.push((p, shard));
+        }
+    }
+    let Some((first_path, first)) = shards.first() else {
+        return Err(format!(
+            "no sweep-shard-*.json in {}",
+            dirs.iter()
+                .map(|d| d.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+    };
+    let (identity, count) = (first.sweep.clone(), first.shard.count);
+    let mut seen: Vec<Option<&std::path::PathBuf>> = vec![None; count];
+    for (p, s) in &shards {
+        if s.sweep != identity || s.shard.count != count {
+            let what = if s.shard.count != count {
+                format!("{} shards, not {count}", s.shard.count)
+            } else {
+                let (a, b) = (&s.sweep, &identity);
+                let field = if a.scenario != b.scenario {
+                    "scenario"
+                } else if a.seed != b.seed {
+                    "seed"
+                } else if a.runs != b.runs {
+                    "runs"
+                } else if a.varies != b.varies {
+                    "ranges (--vary)"
+                } else if a.sets != b.sets {
+                    "--set"
+                } else if a.controller != b.controller {
+                    "controller"
+                } else {
+                    "plant"
+                };
+                format!("another {field}")
+            };
+            return Err(format!(
+                "{} is a shard of a different sweep than {} ({what})",
+                p.display(),
+                first_path.display()
+            ));
+        }
+        match seen[s.shard.index] {
+            Some(other) => {
+                return Err(format!(
+                    "shard {} of {count} twice: {} and {}",
+                    s.shard.index,
+                    other.display(),
+                    p.display()
+                ));
+            }
+            None => seen[s.shard.index] = Some(p),
+        }
+    }
+    let missing: Vec<String> = (0..count)
+        .filter(|&k| seen[k].is_none())
+        .map(|k| Shard { index: k, count }.file_name())
+        .collect();
+    if !missing.is_empty() {
+        return Err(format!("missing shard(s): {}", missing.join(", ")));
+    }
+    let mut runs: Vec<SweepRun> = shards.iter().flat_map(|(_, s)| s.runs.clone()).collect();
+    runs.sort_by_key(|r| r.index);
+    if runs.len() != identity.runs || runs.iter().enumerate().any(|(i, r)| r.index != i) {
+        return Err(format!(
+            "the shards hold {} runs, not the sweep's {} (indices 0..{})",
+            runs.len(),
+            identity.runs,
+            identity.runs
+        ));
+    }
+    let wall: f64 = shards.iter().map(|(_, s)| s.timing.wall_time_s).sum();
+    Ok(Sweep {
+        stats: stats(&runs),
+        timing: SweepTiming {
+            wall_time_s: wall,
+            runs_per_second: runs.len() as f64 / wall,
+        },
+        identity,
+        runs,
     })
 }
 
@@ -187,16 +451,16 @@ pub fn summary_table(s: &Sweep) -> String {
     let st = &s.stats;
     format!(
         "| scenario | plant | controller | runs | failures | median | p95 | max | min tension | runs/s |\n|---|---|---|---|---|---|---|---|---|---|\n| {} | {} | {} | {} | {} | {:.2} cm | {:.2} cm | {:.2} cm | {:.3} N | {:.1} |\n{}",
-        s.scenario,
-        s.plant,
-        s.controller,
+        s.identity.scenario,
+        s.identity.plant,
+        s.identity.controller,
         st.runs,
         st.failures,
         st.median_mean_load_error_m * 100.0,
         st.p95_mean_load_error_m * 100.0,
         st.max_mean_load_error_m * 100.0,
         st.min_tension_n,
-        st.runs_per_second,
+        s.timing.runs_per_second,
         if st.failed_seeds.is_empty() {
             String::new()
         } else {
@@ -241,7 +505,7 @@ pub fn write(dir: &Path, s: &Sweep) -> Result<(), String> {
         .caption(
             format!(
                 "{}: mean load error over {} runs ({} failed)",
-                s.scenario, s.stats.runs, s.stats.failures
+                s.identity.scenario, s.stats.runs, s.stats.failures
             ),
             ("sans-serif", 20),
         )

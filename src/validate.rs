@@ -330,7 +330,7 @@ pub fn validate(
             continue;
         }
         let dir = out.join(&s.name);
-        write_run(&dir, &run).map_err(|e| format!("cannot write {}: {e}", dir.display()))?;
+        write_run(&dir, &run, 1).map_err(|e| format!("cannot write {}: {e}", dir.display()))?;
         let free = (run.summary.controller == LawKind::Ude.name())
             .then(|| free_runs.get(&s.name))
             .flatten();

@@ -156,3 +156,46 @@ fn absurd_and_negative_parameters_are_refused_with_their_admissible_range() {
         assert!(err.contains(needle), "{set}: {err}");
     }
 }
+
+#[test]
+fn log_every_10_writes_every_tenth_row_and_the_same_summary() {
+    let run = |tag: &str, every: &str| {
+        let dir = std::env::temp_dir().join(format!("qsls-every-{tag}-{}", std::process::id()));
+        let out = qsls(&[
+            "run",
+            "hover",
+            "--out",
+            dir.to_str().unwrap(),
+            "--set",
+            "duration_s=2",
+            "--set",
+            "window_s=[1,2]",
+            "--log-every",
+            every,
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let mut summary: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap())
+                .unwrap();
+        summary.as_object_mut().unwrap().remove("wall_time_s");
+        let csv = std::fs::read_to_string(dir.join("timeseries.csv")).unwrap();
+        let rows: Vec<String> = csv.lines().skip(1).map(str::to_string).collect();
+        (summary, rows)
+    };
+    let (all, every_row) = run("1", "1");
+    let (tenth, rows) = run("10", "10");
+    assert_eq!(all, tenth, "the summary is over every step");
+    assert_eq!(every_row.len(), 2001);
+    assert_eq!(rows.len(), 201);
+    for (k, row) in rows.iter().enumerate() {
+        assert_eq!(row, &every_row[10 * k], "row {k} is step {}", 10 * k);
+    }
+    assert_eq!(
+        qsls(&["run", "hover", "--log-every", "0"]).status.code(),
+        Some(2)
+    );
+}

@@ -58,3 +58,188 @@ fn sweep_is_reproducible_draws_in_range_and_counts_failures() {
     assert_eq!(c.stats.failed_seeds.len(), 2);
     assert!("m_l=0.1..0.05".parse::<Vary>().is_err() && "m_l".parse::<Vary>().is_err());
 }
+
+use qsls::sweep::{Shard, SweepShard, merge, run_runs, write_shard};
+
+fn small() -> (Vec<Vary>, Vec<String>) {
+    (
+        vec!["plant.model.m_l=0.04..0.06".parse().unwrap()],
+        vec!["duration_s=2".to_string(), "window_s=[1,2]".to_string()],
+    )
+}
+
+/// Run shard `k` of `n` of the small sweep into `dir` (seed `seed`).
+fn shard(dir: &std::path::Path, k: usize, n: usize, seed: u64) {
+    let (vary, sets) = small();
+    let (sweep, timing, runs) = run_runs(
+        "sim-lissajous",
+        10,
+        &vary,
+        &sets,
+        &Overrides::default(),
+        seed,
+        Some(Shard::new(k, n).unwrap()),
+        false,
+    )
+    .unwrap();
+    write_shard(
+        dir,
+        &SweepShard {
+            sweep,
+            shard: Shard::new(k, n).unwrap(),
+            timing,
+            runs,
+        },
+    )
+    .unwrap();
+}
+
+fn tmp(tag: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("qsls-shards-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn a_sweep_sharded_four_ways_and_merged_equals_the_unsharded_sweep() {
+    let (vary, sets) = small();
+    let whole = sweep(
+        "sim-lissajous",
+        10,
+        &vary,
+        &sets,
+        &Overrides::default(),
+        5,
+        false,
+    )
+    .unwrap();
+    let dir = tmp("merge");
+    for k in 0..4 {
+        shard(&dir, k, 4, 5);
+    }
+    let merged = merge(&[dir]).unwrap();
+    assert_eq!(merged.identity, whole.identity);
+    assert_eq!(merged.stats, whole.stats);
+    assert_eq!(merged.runs, whole.runs);
+    let json = |s: &qsls::sweep::Sweep| {
+        let mut v = serde_json::to_value(s).unwrap();
+        v.as_object_mut().unwrap().remove("timing");
+        v
+    };
+    assert_eq!(
+        json(&merged),
+        json(&whole),
+        "sweep.json equal but for the timing"
+    );
+}
+
+#[test]
+fn merge_refuses_mismatched_missing_and_duplicate_shards_naming_them() {
+    // missing
+    let dir = tmp("missing");
+    for k in [0, 1, 3] {
+        shard(&dir, k, 4, 5);
+    }
+    let e = merge(std::slice::from_ref(&dir)).unwrap_err();
+    assert!(
+        e.contains("missing shard(s): sweep-shard-2-of-4.json"),
+        "{e}"
+    );
+    // a shard of another sweep (another seed)
+    let other = tmp("other");
+    shard(&other, 2, 4, 6);
+    let e = merge(&[dir.clone(), other.clone()]).unwrap_err();
+    assert!(
+        e.contains("sweep-shard-2-of-4.json is a shard of a different sweep")
+            && e.contains("another seed"),
+        "{e}"
+    );
+    // the same shard twice
+    let twice = tmp("twice");
+    shard(&twice, 1, 4, 5);
+    let e = merge(&[dir.clone(), twice.clone()]).unwrap_err();
+    assert!(e.contains("shard 1 of 4 twice:"), "{e}");
+    // through the CLI: exit code 2 and the message
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_qsls"))
+        .args(["sweep-merge", dir.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("missing shard(s): sweep-shard-2-of-4.json")
+    );
+}
+
+#[test]
+fn zero_runs_is_an_error_and_a_bad_shard_is_refused() {
+    let (vary, sets) = small();
+    let e = sweep(
+        "sim-lissajous",
+        0,
+        &vary,
+        &sets,
+        &Overrides::default(),
+        1,
+        false,
+    )
+    .unwrap_err();
+    assert!(e.contains("--runs must be at least 1"), "{e}");
+    for bad in ["4/4", "1", "a/b", "0/0"] {
+        assert!(bad.parse::<Shard>().is_err(), "{bad}");
+    }
+    assert_eq!("3/4".parse::<Shard>().unwrap(), Shard::new(3, 4).unwrap());
+}
+
+#[test]
+fn the_shard_comes_from_slurm_or_kubernetes_job_array_variables() {
+    for (tag, env) in [
+        (
+            "slurm",
+            [
+                ("SLURM_ARRAY_TASK_ID", "1"),
+                ("SLURM_ARRAY_TASK_COUNT", "3"),
+            ],
+        ),
+        (
+            "k8s",
+            [("JOB_COMPLETION_INDEX", "1"), ("QSLS_SHARD_COUNT", "3")],
+        ),
+    ] {
+        let dir = tmp(tag);
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_qsls"))
+            .args([
+                "sweep",
+                "hover",
+                "--runs",
+                "5",
+                "--set",
+                "duration_s=1",
+                "--set",
+                "window_s=[0,1]",
+                "--shard-from-env",
+                "--out",
+                dir.to_str().unwrap(),
+            ])
+            .envs(env)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{tag}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let shard: SweepShard = serde_json::from_str(
+            &std::fs::read_to_string(dir.join("sweep-shard-1-of-3.json")).unwrap(),
+        )
+        .unwrap();
+        let indices: Vec<usize> = shard.runs.iter().map(|r| r.index).collect();
+        assert_eq!(indices, [1, 4], "{tag}: runs with index % 3 == 1");
+    }
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_qsls"))
+        .args(["sweep", "hover", "--runs", "0"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--runs must be at least 1"));
+}

@@ -114,7 +114,8 @@ pub fn write_fmu(out: &Path, f: &FmuFiles) -> Result<(), String> {
 /// how a binary built on another machine joins the others. The identifier is read from the
 /// FMU's `modelDescription.xml`.
 pub fn add_binaries(fmu: &Path, binaries: &[Binary]) -> Result<(), String> {
-    let file = std::fs::File::open(fmu).map_err(|e| format!("cannot open {}: {e}", fmu.display()))?;
+    let file =
+        std::fs::File::open(fmu).map_err(|e| format!("cannot open {}: {e}", fmu.display()))?;
     let mut zip = zip::ZipArchive::new(file).map_err(|e| format!("{}: {e}", fmu.display()))?;
     let mut entries: Vec<(String, Vec<u8>)> = Vec::new();
     for i in 0..zip.len() {
@@ -129,10 +130,12 @@ pub fn add_binaries(fmu: &Path, binaries: &[Binary]) -> Result<(), String> {
         .map(|(_, d)| String::from_utf8_lossy(d).to_string())
         .ok_or_else(|| format!("{} has no modelDescription.xml", fmu.display()))?;
     let key = "modelIdentifier=\"";
-    let at = xml
-        .find(key)
-        .ok_or_else(|| format!("{}: no modelIdentifier in its modelDescription.xml", fmu.display()))?
-        + key.len();
+    let at = xml.find(key).ok_or_else(|| {
+        format!(
+            "{}: no modelIdentifier in its modelDescription.xml",
+            fmu.display()
+        )
+    })? + key.len();
     let identifier = xml[at..at + xml[at..].find('"').unwrap_or(0)].to_string();
     for (name, data) in binary_entries(&identifier, binaries)? {
         entries.retain(|(n, _)| *n != name);
@@ -193,10 +196,14 @@ impl PackageArgs {
             }
         }
         if a.out.is_some() == a.into.is_some() {
-            return Err(format!("give either OUT_FMU or --into EXISTING_FMU\n{usage}"));
+            return Err(format!(
+                "give either OUT_FMU or --into EXISTING_FMU\n{usage}"
+            ));
         }
         if a.binaries.is_empty() {
-            return Err(format!("give at least one --add-binary TARGET LIB\n{usage}"));
+            return Err(format!(
+                "give at least one --add-binary TARGET LIB\n{usage}"
+            ));
         }
         Ok(a)
     }
@@ -227,24 +234,72 @@ mod tests {
 
     #[test]
     fn targets_map_to_fmpys_platform_folders_and_unknown_ones_are_refused() {
-        assert_eq!(platform("x86_64-unknown-linux-gnu.2.17").unwrap(), ("linux64", "so"));
-        assert_eq!(platform("x86_64-pc-windows-msvc").unwrap(), ("win64", "dll"));
-        assert_eq!(platform("aarch64-apple-darwin").unwrap(), ("aarch64-darwin", "dylib"));
-        assert_eq!(platform("x86_64-apple-darwin").unwrap(), ("darwin64", "dylib"));
-        assert_eq!(platform("aarch64-unknown-linux-gnu").unwrap(), ("aarch64-linux", "so"));
+        assert_eq!(
+            platform("x86_64-unknown-linux-gnu.2.17").unwrap(),
+            ("linux64", "so")
+        );
+        assert_eq!(
+            platform("x86_64-pc-windows-msvc").unwrap(),
+            ("win64", "dll")
+        );
+        assert_eq!(
+            platform("aarch64-apple-darwin").unwrap(),
+            ("aarch64-darwin", "dylib")
+        );
+        assert_eq!(
+            platform("x86_64-apple-darwin").unwrap(),
+            ("darwin64", "dylib")
+        );
+        assert_eq!(
+            platform("aarch64-unknown-linux-gnu").unwrap(),
+            ("aarch64-linux", "so")
+        );
         let e = platform("riscv64gc-unknown-linux-gnu").unwrap_err();
-        assert!(e.contains("unknown target 'riscv64gc-unknown-linux-gnu'") && e.contains("x86_64-pc-windows-msvc"), "{e}");
+        assert!(
+            e.contains("unknown target 'riscv64gc-unknown-linux-gnu'")
+                && e.contains("x86_64-pc-windows-msvc"),
+            "{e}"
+        );
     }
 
     #[test]
     fn the_command_line_needs_an_output_or_an_existing_fmu_and_a_binary() {
         let s = |v: &[&str]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>();
-        let a = PackageArgs::parse(&s(&["out.fmu", "--add-binary", "x86_64-unknown-linux-gnu", "a.so"]), &[], "u").unwrap();
+        let a = PackageArgs::parse(
+            &s(&[
+                "out.fmu",
+                "--add-binary",
+                "x86_64-unknown-linux-gnu",
+                "a.so",
+            ]),
+            &[],
+            "u",
+        )
+        .unwrap();
         assert_eq!(a.out.as_deref(), Some("out.fmu"));
-        assert_eq!(a.binaries, vec![("x86_64-unknown-linux-gnu".to_string(), "a.so".to_string())]);
-        assert!(PackageArgs::parse(&s(&["out.fmu"]), &[], "u").unwrap_err().contains("--add-binary"));
-        assert!(PackageArgs::parse(&s(&["--add-binary", "x86_64-unknown-linux-gnu", "a.so"]), &[], "u").is_err());
-        let e = PackageArgs::parse(&s(&["o.fmu", "--add-binary", "sparc-sun-solaris", "a.so"]), &[], "u").unwrap_err();
+        assert_eq!(
+            a.binaries,
+            vec![("x86_64-unknown-linux-gnu".to_string(), "a.so".to_string())]
+        );
+        assert!(
+            PackageArgs::parse(&s(&["out.fmu"]), &[], "u")
+                .unwrap_err()
+                .contains("--add-binary")
+        );
+        assert!(
+            PackageArgs::parse(
+                &s(&["--add-binary", "x86_64-unknown-linux-gnu", "a.so"]),
+                &[],
+                "u"
+            )
+            .is_err()
+        );
+        let e = PackageArgs::parse(
+            &s(&["o.fmu", "--add-binary", "sparc-sun-solaris", "a.so"]),
+            &[],
+            "u",
+        )
+        .unwrap_err();
         assert!(e.contains("unknown target 'sparc-sun-solaris'"), "{e}");
     }
 }
