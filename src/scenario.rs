@@ -9,7 +9,7 @@ use crate::sensing::{SensingConfig, Sensor};
 use controller::fields::Bound;
 use controller::math::exp_so3;
 use controller::{Choice, LawKind, LawSpec, ModelParams, TrajectorySpec};
-use mujoco_plant::{Airframe, RateLoopParams, RigidState, VehicleParams};
+use mujoco_plant::{Airframe, MujocoOptions, RateLoopParams, RigidState, VehicleParams};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
@@ -62,6 +62,8 @@ pub struct PlantConfig {
     pub airframe: Airframe,
     /// The flight controller's body-rate loop (rigid plants).
     pub rate_loop: RateLoopParams,
+    /// MuJoCo's integrator and options (the MuJoCo plant).
+    pub mujoco: MujocoOptions,
 }
 
 impl PlantConfig {
@@ -69,6 +71,7 @@ impl PlantConfig {
         VehicleParams {
             model: self.model,
             airframe: self.airframe,
+            mujoco: self.mujoco,
         }
     }
 

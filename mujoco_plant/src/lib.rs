@@ -22,4 +22,6 @@ pub mod vehicle;
 #[cfg(feature = "mujoco")]
 pub use plant::MujocoPlant;
 pub use state::{ExternalForces, RigidPhysics, RigidState, StepReport};
-pub use vehicle::{Airframe, FlightController, RateLoopParams, VehicleParams};
+pub use vehicle::{
+    Airframe, FlightController, Integrator, MujocoOptions, RateLoopParams, VehicleParams,
+};

@@ -28,9 +28,15 @@ pub fn model_xml(v: &VehicleParams, timestep: f64) -> String {
     let _ = writeln!(x, r#"  <compiler angle="radian" autolimits="true"/>"#);
     let _ = writeln!(
         x,
-        r#"  <option timestep="{:?}" gravity="0 0 {:?}" integrator="RK4"/>"#,
-        timestep, -m.g
+        r#"  <option timestep="{:?}" gravity="0 0 {:?}" integrator="{}">"#,
+        timestep,
+        -m.g,
+        v.mujoco.integrator.mjcf()
     );
+    if !v.mujoco.contacts {
+        x += "    <flag contact=\"disable\"/>\n";
+    }
+    x += "  </option>\n";
     let _ = writeln!(
         x,
         r#"  <default><geom contype="0" conaffinity="0"/></default>"#

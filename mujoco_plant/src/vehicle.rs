@@ -10,13 +10,61 @@ use controller::math::e3;
 use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
 use serde::{Deserialize, Serialize};
 
-/// Physical parameters of the quadrotor, load and cable: the paper's `model` and the airframe.
+/// Physical parameters of the quadrotor, load and cable: the paper's `model` and the airframe;
+/// and how MuJoCo integrates them.
 #[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct VehicleParams {
     /// True masses, cable length and gravity. Default: the paper's (Sec. VI).
     pub model: ModelParams,
     pub airframe: Airframe,
+    /// MuJoCo's integrator and options (the MuJoCo plant only).
+    pub mujoco: MujocoOptions,
+}
+
+/// MuJoCo's numerical integrator (`<option integrator>`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Integrator {
+    /// 4th-order Runge-Kutta: 4 evaluations of the dynamics a step. Default: the only one that
+    /// holds the cross-check's open-loop bound (1 mm; `euler` and `implicitfast` reach 1.005 mm).
+    #[default]
+    Rk4,
+    /// Semi-implicit Euler with implicit joint damping: one evaluation a step.
+    Euler,
+    /// Implicit in velocity, with the actuator and passive derivatives: one evaluation a step.
+    Implicitfast,
+}
+
+impl Integrator {
+    /// The MJCF attribute value.
+    pub fn mjcf(&self) -> &'static str {
+        match self {
+            Integrator::Rk4 => "RK4",
+            Integrator::Euler => "Euler",
+            Integrator::Implicitfast => "implicitfast",
+        }
+    }
+}
+
+/// How MuJoCo integrates the model.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MujocoOptions {
+    /// Default `rk4`; `euler` and `implicitfast` cost about a quarter (see the README).
+    pub integrator: Integrator,
+    /// Contact detection. The model has no contacts (every geom has contype = conaffinity = 0);
+    /// off (the default) skips the collision pass.
+    pub contacts: bool,
+}
+
+impl Default for MujocoOptions {
+    fn default() -> Self {
+        MujocoOptions {
+            integrator: Integrator::default(),
+            contacts: false,
+        }
+    }
 }
 
 /// What the paper's point-mass model leaves out. Where the paper gives no value, the default is
