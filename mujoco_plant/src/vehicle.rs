@@ -36,6 +36,26 @@ pub enum Integrator {
     Implicitfast,
 }
 
+impl controller::Choice for Integrator {
+    const WHAT: &'static str = "integrator";
+    const ALL: &'static [Self] = &[Integrator::Rk4, Integrator::Euler, Integrator::Implicitfast];
+    fn name(self) -> &'static str {
+        match self {
+            Integrator::Rk4 => "rk4",
+            Integrator::Euler => "euler",
+            Integrator::Implicitfast => "implicitfast",
+        }
+    }
+    fn help(self) -> &'static str {
+        match self {
+            Integrator::Rk4 => "4th-order Runge-Kutta (the default: holds every cross-check bound)",
+            Integrator::Euler => "semi-implicit Euler: about a quarter of RK4's cost",
+            Integrator::Implicitfast => "implicit in velocity: about a quarter of RK4's cost",
+        }
+    }
+}
+controller::choice_conversions!(Integrator);
+
 impl Integrator {
     /// The MJCF attribute value.
     pub fn mjcf(&self) -> &'static str {

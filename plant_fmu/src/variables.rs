@@ -10,7 +10,7 @@
 
 use controller::fields::{Bound, Field};
 use controller::{Choice, ModelParams};
-use mujoco_plant::{Airframe, RateLoopParams};
+use mujoco_plant::{Airframe, Integrator, RateLoopParams};
 use qsls::disturbance::DisturbanceConfig;
 use qsls::scenario::{InitialConfig, PlantConfig, PlantKind};
 pub use qsls_fmi::variables::{Builder, Causality, Kind, Variability, Variable};
@@ -83,6 +83,7 @@ pub enum Bind {
     Seed,
     Disturbance(&'static Field<DisturbanceConfig>),
     Dt,
+    Integrator,
 }
 
 impl Bind {
@@ -105,6 +106,7 @@ impl Bind {
             Bind::Seed => d.seed as f64,
             Bind::Disturbance(f) => (f.get)(d),
             Bind::Dt => spec.dt,
+            Bind::Integrator => p.mujoco.integrator.value() as f64,
         }
     }
 
@@ -127,6 +129,7 @@ impl Bind {
             Bind::Seed => d.seed = v as u64,
             Bind::Disturbance(f) => (f.set)(d, v),
             Bind::Dt => spec.dt = v,
+            Bind::Integrator => p.mujoco.integrator = Integrator::try_from(v as i64)?,
         }
         Ok(())
     }
@@ -337,6 +340,13 @@ fn build() -> Variables {
         Bound::positive(1.0),
         "Physics step: the plant steps on the grid startTime + k*dt inside each doStep",
         Bind::Dt,
+    );
+    b.choice(
+        "mujoco.integrator",
+        "Integrator",
+        spec.plant.mujoco.integrator,
+        "MuJoCo's integrator (plant.kind = mujoco)",
+        Some(Bind::Integrator),
     );
     for f in &ModelParams::FIELDS {
         let i = b.field("model", f, Fixed, Bind::Model(f));

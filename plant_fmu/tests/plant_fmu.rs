@@ -107,6 +107,10 @@ fn fly_fmu(s: &Scenario, kind: PlantKind, seconds: f64) -> Vec<Vector3<f64>> {
         (vr("plant.kind"), kind.value() as i32),
         (vr("disturbance.seed"), s.disturbance.seed as i32),
         (vr("disturbance.brownian"), s.disturbance.brownian as i32),
+        (
+            vr("mujoco.integrator"),
+            s.plant.mujoco.integrator.value() as i32,
+        ),
     ];
     assert_eq!(
         inst.initialize(0.0, &[], &integers),
@@ -140,12 +144,19 @@ fn fly_fmu(s: &Scenario, kind: PlantKind, seconds: f64) -> Vec<Vector3<f64>> {
 
 /// The largest distance between the FMU's load path and `qsls run`'s, for `kind`.
 fn compare(kind: PlantKind, seconds: f64) -> f64 {
+    compare_with(kind, seconds, &[])
+}
+
+/// The same, with further `--set`s on the scenario.
+fn compare_with(kind: PlantKind, seconds: f64, sets: &[&str]) -> f64 {
+    let mut all = vec![
+        format!("duration_s={seconds}"),
+        format!("window_s=[0,{seconds}]"),
+    ];
+    all.extend(sets.iter().map(|s| s.to_string()));
     let s = scenario::load_with(
         "sim-lissajous",
-        &[
-            format!("duration_s={seconds}"),
-            format!("window_s=[0,{seconds}]"),
-        ],
+        &all,
         &Overrides {
             plant: Some(kind),
             controller: None,
@@ -181,6 +192,17 @@ fn rigid_plant_fmu_flies_the_same_trajectory_as_qsls_run() {
 #[test]
 fn mujoco_plant_fmu_flies_the_same_trajectory_as_qsls_run() {
     assert!(compare(PlantKind::Mujoco, 20.0) < 1e-9);
+}
+
+#[test]
+fn mujoco_plant_fmu_with_the_euler_integrator_flies_the_same_trajectory_as_qsls_run() {
+    assert!(
+        compare_with(
+            PlantKind::Mujoco,
+            10.0,
+            &["plant.mujoco.integrator=\"euler\""]
+        ) < 1e-9
+    );
 }
 
 #[test]
