@@ -51,10 +51,12 @@ test: fmu
 
 # The rigid plant (the independent cross-check) and the MuJoCo-free part of mujoco_plant build
 # and pass with no MuJoCo library anywhere: the `mujoco` feature off, the link folder pointed at
-# nothing, no library path.
+# nothing, no library path; in a target folder of their own, so that the MuJoCo-less `qsls`
+# does not replace the real one in target/release.
+NO_MUJOCO := env -u LD_LIBRARY_PATH MUJOCO_DYNAMIC_LINK_DIR=/nonexistent CARGO_TARGET_DIR=target/without-mujoco
 test-without-mujoco:
-	env -u LD_LIBRARY_PATH MUJOCO_DYNAMIC_LINK_DIR=/nonexistent $(CARGO) test --release -p mujoco_plant --no-default-features
-	env -u LD_LIBRARY_PATH MUJOCO_DYNAMIC_LINK_DIR=/nonexistent $(CARGO) test --release -p qsls --no-default-features --test rigid_plant --test analytic_plant
+	$(NO_MUJOCO) $(CARGO) test --release -p mujoco_plant --no-default-features
+	$(NO_MUJOCO) $(CARGO) test --release -p qsls --no-default-features --test rigid_plant --test analytic_plant
 
 # The main job: the FMU, then the paper's simulation and experiment scenarios, checked against
 # the paper, cross-checked on two plants, compared with the baselines, plotted; prints the table,
