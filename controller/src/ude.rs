@@ -350,19 +350,9 @@ impl UdeController {
         self.filters.as_ref()
     }
 
-    /// Replace the filter states (for FMU state restore).
-    pub fn set_filters(&mut self, f: Option<UdeFilters>) {
-        self.filters = f;
-    }
-
     /// The `ude-numdiff` differentiator's states, once the first update has initialised them.
     pub fn numerical(&self) -> Option<&NumericalDerivatives> {
         self.numerical.as_ref()
-    }
-
-    /// Replace the differentiator's states (for FMU state restore).
-    pub fn set_numerical(&mut self, n: Option<NumericalDerivatives>) {
-        self.numerical = n;
     }
 
     /// Load loop (Sec. IV-A) on jets: (13) `F_xd`, (10) `T_x`, and (14) `Δ̂_L = k_L (v_L + ϖ_L)`.
