@@ -88,11 +88,19 @@ impl Model {
     /// (the law is rebuilt from the new spec and keeps its state).
     /// On error nothing is changed.
     pub fn apply_set(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
-        let before = self.values.clone();
-        let mut tunable = false;
+        let tunable = vrs
+            .iter()
+            .any(|&vr| self.vars.list[vr as usize].variability == Variability::Tunable);
+        // the old values, kept only where a tunable's rebuild could fail and must be undone
+        let before: Vec<(usize, f64)> = if tunable {
+            vrs.iter()
+                .map(|&vr| (vr as usize, self.values[vr as usize]))
+                .collect()
+        } else {
+            Vec::new()
+        };
         for (&vr, &v) in vrs.iter().zip(values) {
             self.values[vr as usize] = v;
-            tunable |= self.vars.list[vr as usize].variability == Variability::Tunable;
         }
         if tunable && self.builtin.is_some() {
             let rebuilt = self.law_spec().and_then(|spec| {
@@ -103,7 +111,10 @@ impl Model {
             match rebuilt {
                 Ok((spec, c)) => (self.spec, self.controller) = (spec, c),
                 Err(e) => {
-                    self.values = before;
+                    // in reverse, so a reference set twice gets its first old value back
+                    for &(i, v) in before.iter().rev() {
+                        self.values[i] = v;
+                    }
                     return Err(e);
                 }
             }
