@@ -120,6 +120,27 @@ impl<B> Variables<B> {
     }
 }
 
+/// A model's table with the named value references its model reads and writes (`I`, one struct
+/// per model); derefs to the table.
+#[derive(Clone)]
+pub struct Indexed<B, I> {
+    pub table: Variables<B>,
+    pub index: I,
+}
+
+impl<B, I> std::fmt::Debug for Indexed<B, I> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        self.table.fmt(f)
+    }
+}
+
+impl<B, I> std::ops::Deref for Indexed<B, I> {
+    type Target = Variables<B>;
+    fn deref(&self) -> &Variables<B> {
+        &self.table
+    }
+}
+
 /// Builds a table in value-reference order.
 pub struct Builder<B> {
     pub list: Vec<Variable<B>>,

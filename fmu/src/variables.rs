@@ -157,18 +157,7 @@ pub struct Index {
 }
 
 /// The controller FMU's table and its index.
-#[derive(Clone, Debug)]
-pub struct Variables {
-    pub table: qsls_fmi::variables::Variables<Bind>,
-    pub index: Index,
-}
-
-impl std::ops::Deref for Variables {
-    type Target = qsls_fmi::variables::Variables<Bind>;
-    fn deref(&self) -> &Self::Target {
-        &self.table
-    }
-}
+pub type Variables = qsls_fmi::variables::Indexed<Bind, Index>;
 
 /// The table, built on first use and shared by every instance of the process.
 pub fn variables() -> &'static Variables {
@@ -455,7 +444,7 @@ fn build() -> Variables {
         trajectory_offset,
         trajectory_velocity,
     };
-    Variables {
+    qsls_fmi::variables::Indexed {
         table: b.finish(),
         index,
     }

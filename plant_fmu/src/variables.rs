@@ -154,18 +154,7 @@ pub struct Index {
 }
 
 /// The plant FMU's table and its index.
-#[derive(Clone, Debug)]
-pub struct Variables {
-    pub table: qsls_fmi::variables::Variables<Bind>,
-    pub index: Index,
-}
-
-impl std::ops::Deref for Variables {
-    type Target = qsls_fmi::variables::Variables<Bind>;
-    fn deref(&self) -> &Self::Target {
-        &self.table
-    }
-}
+pub type Variables = qsls_fmi::variables::Indexed<Bind, Index>;
 
 /// The table, built on first use and shared by every instance of the process.
 pub fn variables() -> &'static Variables {
@@ -467,7 +456,7 @@ fn build() -> Variables {
         tension,
         slack,
     };
-    Variables {
+    qsls_fmi::variables::Indexed {
         table: b.finish(),
         index,
     }
