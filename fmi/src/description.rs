@@ -202,6 +202,21 @@ pub fn xml_with_guid<B>(info: &ModelInfo, vars: &Variables<B>, guid: &str) -> St
     x
 }
 
+/// A model's GUID and its `modelDescription.xml` with that GUID, computed together (an FMU
+/// crate keeps one in a static: once per process).
+pub struct Described {
+    pub guid: String,
+    pub xml: String,
+}
+
+impl Described {
+    pub fn new<B>(info: &ModelInfo, vars: &Variables<B>) -> Self {
+        let guid = guid_of(info, vars);
+        let xml = xml_with_guid(info, vars, &guid);
+        Described { guid, xml }
+    }
+}
+
 /// The GUID: the first 128 bits of SHA-256 of the description written without one.
 pub fn guid_of<B>(info: &ModelInfo, vars: &Variables<B>) -> String {
     let h = Sha256::digest(xml_with_guid(info, vars, "").as_bytes());

@@ -4,7 +4,7 @@
 //! `make fmu`.
 
 use crate::variables::variables;
-use qsls_fmi::description::{ModelInfo, guid_of, xml_with_guid};
+use qsls_fmi::description::{Described, ModelInfo};
 use std::sync::OnceLock;
 
 /// The FMU's model identifier: the binary is `binaries/linux64/QslsUdeController.so`.
@@ -12,15 +12,15 @@ pub const MODEL_IDENTIFIER: &str = "QslsUdeController";
 
 /// What the description says of the controller FMU besides its variables.
 pub fn info() -> &'static ModelInfo {
-    static INFO: OnceLock<ModelInfo> = OnceLock::new();
-    INFO.get_or_init(|| ModelInfo {
+    static INFO: ModelInfo = ModelInfo {
         identifier: MODEL_IDENTIFIER,
         description: "UDE-based robust controller for a quadrotor with a cable-slung load: measured load and quadrotor states in, thrust and body-rate command out",
         generation_tool: concat!("qsls-fmu ", env!("CARGO_PKG_VERSION")),
         stop_time: 60.0,
         step_size: 0.001,
         html_intro: INTRO,
-    })
+    };
+    &INFO
 }
 
 const INTRO: &str = concat!(
@@ -38,16 +38,19 @@ with its gains <code>geometric.*</code>; the other items are the UDE law's basel
 <li>FMU state can be saved, restored and serialised; <code>fmi2Reset</code> returns the instance to how it was instantiated.</li></ul>\n",
 );
 
+fn described() -> &'static Described {
+    static DESCRIBED: OnceLock<Described> = OnceLock::new();
+    DESCRIBED.get_or_init(|| Described::new(info(), &variables().table))
+}
+
 /// The GUID (computed once per process).
 pub fn guid() -> &'static str {
-    static GUID: OnceLock<String> = OnceLock::new();
-    GUID.get_or_init(|| guid_of(info(), &variables().table))
+    &described().guid
 }
 
 /// `modelDescription.xml` (computed once per process).
 pub fn model_description() -> &'static str {
-    static XML: OnceLock<String> = OnceLock::new();
-    XML.get_or_init(|| xml_with_guid(info(), &variables().table, guid()))
+    &described().xml
 }
 
 /// `documentation/index.html`.

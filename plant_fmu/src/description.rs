@@ -2,7 +2,7 @@
 //! from its variable table by the shared plumbing.
 
 use crate::variables::variables;
-use qsls_fmi::description::{ModelInfo, guid_of, xml_with_guid};
+use qsls_fmi::description::{Described, ModelInfo};
 use std::sync::OnceLock;
 
 /// The FMU's model identifier: the binary is `binaries/linux64/QslsPlant.so`.
@@ -13,15 +13,15 @@ pub const MUJOCO_LIBRARY: &str = "libmujoco.so.3.17.0";
 
 /// What the description says of the plant FMU besides its variables.
 pub fn info() -> &'static ModelInfo {
-    static INFO: OnceLock<ModelInfo> = OnceLock::new();
-    INFO.get_or_init(|| ModelInfo {
+    static INFO: ModelInfo = ModelInfo {
         identifier: MODEL_IDENTIFIER,
         description: "A quadrotor with a cable-slung load: the paper's analytic model, a rigid-body model with rotors and a slack-capable cable, or the same in MuJoCo 3.17 (carried inside). Thrust and body-rate command in, measured state out",
         generation_tool: concat!("qsls-plant-fmu ", env!("CARGO_PKG_VERSION")),
         stop_time: 60.0,
         step_size: 0.001,
         html_intro: INTRO,
-    })
+    };
+    &INFO
 }
 
 const INTRO: &str = concat!(
@@ -43,16 +43,19 @@ const INTRO: &str = concat!(
     "<li>FMU state can be saved, restored and serialised; <code>fmi2Reset</code> returns the instance to how it was instantiated.</li></ul>\n",
 );
 
+fn described() -> &'static Described {
+    static DESCRIBED: OnceLock<Described> = OnceLock::new();
+    DESCRIBED.get_or_init(|| Described::new(info(), &variables().table))
+}
+
 /// The GUID (computed once per process).
 pub fn guid() -> &'static str {
-    static GUID: OnceLock<String> = OnceLock::new();
-    GUID.get_or_init(|| guid_of(info(), &variables().table))
+    &described().guid
 }
 
 /// `modelDescription.xml` (computed once per process).
 pub fn model_description() -> &'static str {
-    static XML: OnceLock<String> = OnceLock::new();
-    XML.get_or_init(|| xml_with_guid(info(), &variables().table, guid()))
+    &described().xml
 }
 
 /// `documentation/index.html`.
