@@ -70,7 +70,8 @@ fn binary_entries(identifier: &str, binaries: &[Binary]) -> Result<Vec<(String, 
     Ok(out)
 }
 
-fn write_zip(out: &Path, entries: Vec<(String, Vec<u8>)>) -> Result<(), String> {
+/// Zip `entries` (name, bytes) into `out`, creating its folder.
+pub fn write_zip(out: &Path, entries: Vec<(String, Vec<u8>)>) -> Result<(), String> {
     if let Some(dir) = out.parent() {
         std::fs::create_dir_all(dir)
             .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
@@ -225,6 +226,51 @@ impl PackageArgs {
             .iter()
             .find(|(n, _)| n == name)
             .map(|(_, v)| v.as_str())
+    }
+}
+
+/// What a packager's command line asks, for the FMU `identifier`: write a new `.fmu` with its
+/// binaries (and `extra_linux64` beside the Linux one), or add them `--into` an existing one.
+/// Returns the line to print.
+pub fn package(
+    a: &PackageArgs,
+    identifier: &str,
+    model_description: &str,
+    documentation_html: &str,
+    extra_linux64: &[(&str, &Path)],
+) -> Result<String, String> {
+    let binaries = a.binaries();
+    match (&a.out, &a.into) {
+        (Some(out), _) => {
+            write_fmu(
+                Path::new(out),
+                &FmuFiles {
+                    identifier,
+                    binaries: &binaries,
+                    model_description,
+                    documentation_html,
+                    extra_linux64,
+                },
+            )?;
+            Ok(format!("wrote {out}"))
+        }
+        (None, Some(into)) => {
+            add_binaries(Path::new(into), &binaries)?;
+            Ok(format!("updated {into}"))
+        }
+        (None, None) => Err("give either OUT_FMU or --into EXISTING_FMU".into()),
+    }
+}
+
+/// The `main` of a packaging tool: run `run` on the arguments; an error is printed and exits 2.
+pub fn main_with(run: fn(&[String]) -> Result<(), String>) -> std::process::ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    match run(&args) {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::ExitCode::from(2)
+        }
     }
 }
 

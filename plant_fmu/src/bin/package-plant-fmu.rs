@@ -8,7 +8,7 @@
 //! `--mujoco` is the MuJoCo library the Linux binary loads through its `$ORIGIN` run path; it
 //! goes into `binaries/linux64/` beside it. Run by `make fmu`.
 
-use qsls_fmi::package::{FmuFiles, PackageArgs, add_binaries, write_fmu};
+use qsls_fmi::package::{PackageArgs, main_with, package};
 use qsls_plant_fmu::description::{
     MODEL_IDENTIFIER, MUJOCO_LIBRARY, documentation_html, model_description,
 };
@@ -19,40 +19,19 @@ const USAGE: &str = "usage: package-plant-fmu OUT_FMU --mujoco LIBMUJOCO --add-b
 
 fn run(args: &[String]) -> Result<(), String> {
     let a = PackageArgs::parse(args, &["mujoco"], USAGE)?;
-    let binaries = a.binaries();
-    match (&a.out, &a.into) {
-        (Some(out), _) => {
-            let mujoco = a
-                .extra("mujoco")
-                .ok_or_else(|| format!("--mujoco LIBMUJOCO is needed\n{USAGE}"))?;
-            write_fmu(
-                Path::new(out),
-                &FmuFiles {
-                    identifier: MODEL_IDENTIFIER,
-                    binaries: &binaries,
-                    model_description: model_description(),
-                    documentation_html: &documentation_html(),
-                    extra_linux64: &[(MUJOCO_LIBRARY, Path::new(mujoco))],
-                },
-            )?;
-            println!("wrote {out}");
-        }
-        (None, Some(into)) => {
-            add_binaries(Path::new(into), &binaries)?;
-            println!("updated {into}");
-        }
-        (None, None) => unreachable!("PackageArgs::parse requires one"),
-    }
+    let mujoco = match (&a.out, a.extra("mujoco")) {
+        (Some(_), None) => return Err(format!("--mujoco LIBMUJOCO is needed\n{USAGE}")),
+        (_, m) => m.map(Path::new),
+    };
+    let extra: Vec<(&str, &Path)> = mujoco.map(|m| (MUJOCO_LIBRARY, m)).into_iter().collect();
+    let xml = model_description();
+    println!(
+        "{}",
+        package(&a, MODEL_IDENTIFIER, xml, &documentation_html(), &extra)?
+    );
     Ok(())
 }
 
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    match run(&args) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::from(2)
-        }
-    }
+    main_with(run)
 }

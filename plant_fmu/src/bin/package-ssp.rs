@@ -15,10 +15,9 @@
 use controller::{Choice, LawSpec};
 use qsls::scenario::{self, InitialConfig, PlantConfig, Scenario};
 use std::fmt::Write as _;
-use std::io::{Read, Write};
+use std::io::Read;
 use std::path::Path;
 use std::process::ExitCode;
-use zip::write::SimpleFileOptions;
 
 /// A variable of a modelDescription.xml: name, causality, SSP type (`Real`, `Integer`).
 struct Var {
@@ -273,20 +272,7 @@ fn run(args: &[String]) -> Result<(), String> {
         sets += 1;
     }
     let out = Path::new(out);
-    if let Some(dir) = out.parent() {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-    }
-    let file =
-        std::fs::File::create(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
-    let mut zip = zip::ZipWriter::new(file);
-    let opts = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
-    for (name, data) in files {
-        zip.start_file(name.as_str(), opts)
-            .map_err(|e| e.to_string())?;
-        zip.write_all(&data).map_err(|e| e.to_string())?;
-    }
-    zip.finish().map_err(|e| e.to_string())?;
+    qsls_fmi::package::write_zip(out, files)?;
     println!(
         "wrote {} ({} connections, parameter sets for {sets} scenarios)",
         out.display(),
@@ -296,12 +282,5 @@ fn run(args: &[String]) -> Result<(), String> {
 }
 
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    match run(&args) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::from(2)
-        }
-    }
+    qsls_fmi::package::main_with(run)
 }
