@@ -3,9 +3,12 @@
 //! The rigid plant's own tests, which need no MuJoCo, are in `rigid_plant.rs`.
 #![cfg(feature = "mujoco")]
 
+mod common;
+
+use common::{hanging, hover};
 use controller::TrajectorySpec;
 use controller::math::e3;
-use controller::{Command, Controller, UdeController, UdeParams};
+use controller::{Controller, UdeController, UdeParams};
 use mujoco_plant::{MujocoPlant, RateLoopParams, RigidPhysics, RigidState, VehicleParams};
 use nalgebra::{Matrix3, Vector3};
 use qsls::disturbance::{DisturbanceConfig, Disturbances};
@@ -15,31 +18,11 @@ use qsls::scenario;
 
 const DT: f64 = 1e-3;
 
-fn hanging(v: &VehicleParams, p_l: Vector3<f64>, v_l: Vector3<f64>, n: Vector3<f64>) -> RigidState {
-    RigidState::hanging(
-        p_l,
-        v_l,
-        n,
-        Vector3::zeros(),
-        Matrix3::identity(),
-        v.model.ell,
-        &Vector3::from(v.airframe.tether_offset),
-        v.hover_rotor_thrust(),
-    )
-}
-
 fn both(v: &VehicleParams, s: &RigidState) -> (MujocoPlant, RigidPlant) {
     (
         MujocoPlant::new(*v, RateLoopParams::default(), DT, s).unwrap(),
         RigidPlant::new(*v, RateLoopParams::default(), DT, s).unwrap(),
     )
-}
-
-fn hover(v: &VehicleParams) -> Command {
-    Command {
-        thrust: 4.0 * v.hover_rotor_thrust(),
-        body_rates: Vector3::zeros(),
-    }
 }
 
 fn angle_between(a: &Matrix3<f64>, b: &Matrix3<f64>) -> f64 {

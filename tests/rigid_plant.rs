@@ -2,34 +2,17 @@
 //! (`cargo test -p qsls --no-default-features --test rigid_plant`). Its agreement with MuJoCo
 //! is in `plant_crosscheck.rs`.
 
-use controller::Command;
 use controller::math::e3;
-use mujoco_plant::{RateLoopParams, RigidPhysics, RigidState, VehicleParams};
-use nalgebra::{Matrix3, Vector3};
+mod common;
+
+use common::{hanging, hover};
+use controller::Command;
+use mujoco_plant::{RateLoopParams, RigidPhysics, VehicleParams};
+use nalgebra::Vector3;
 use qsls::plant::rigid::RigidPlant;
 use qsls::plant::{ExternalForces, Plant};
 
 const DT: f64 = 1e-3;
-
-fn hanging(v: &VehicleParams, p_l: Vector3<f64>, v_l: Vector3<f64>, n: Vector3<f64>) -> RigidState {
-    RigidState::hanging(
-        p_l,
-        v_l,
-        n,
-        Vector3::zeros(),
-        Matrix3::identity(),
-        v.model.ell,
-        &Vector3::from(v.airframe.tether_offset),
-        v.hover_rotor_thrust(),
-    )
-}
-
-fn hover(v: &VehicleParams) -> Command {
-    Command {
-        thrust: 4.0 * v.hover_rotor_thrust(),
-        body_rates: Vector3::zeros(),
-    }
-}
 
 #[test]
 fn one_plant_step_is_one_physics_step_of_the_plants_own_timestep() {
