@@ -11,8 +11,13 @@ fn qsls(args: &[&str]) -> std::process::Output {
 
 /// A 2 s hover run into a fresh temporary folder.
 fn short_hover(tag: &str) -> (std::path::PathBuf, std::process::Output) {
+    short_hover_with(tag, &[])
+}
+
+/// The same with further arguments.
+fn short_hover_with(tag: &str, more: &[&str]) -> (std::path::PathBuf, std::process::Output) {
     let dir = std::env::temp_dir().join(format!("qsls-{tag}-{}", std::process::id()));
-    let out = qsls(&[
+    let mut args = vec![
         "run",
         "hover",
         "--out",
@@ -21,7 +26,9 @@ fn short_hover(tag: &str) -> (std::path::PathBuf, std::process::Output) {
         "duration_s=2",
         "--set",
         "window_s=[1,2]",
-    ]);
+    ];
+    args.extend_from_slice(more);
+    let out = qsls(&args);
     (dir, out)
 }
 
@@ -160,19 +167,7 @@ fn absurd_and_negative_parameters_are_refused_with_their_admissible_range() {
 #[test]
 fn log_every_10_writes_every_tenth_row_and_the_same_summary() {
     let run = |tag: &str, every: &str| {
-        let dir = std::env::temp_dir().join(format!("qsls-every-{tag}-{}", std::process::id()));
-        let out = qsls(&[
-            "run",
-            "hover",
-            "--out",
-            dir.to_str().unwrap(),
-            "--set",
-            "duration_s=2",
-            "--set",
-            "window_s=[1,2]",
-            "--log-every",
-            every,
-        ]);
+        let (dir, out) = short_hover_with(&format!("every-{tag}"), &["--log-every", every]);
         assert!(
             out.status.success(),
             "{}",
