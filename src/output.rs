@@ -82,15 +82,17 @@ fn vec3(c: col::Vec3, f: impl Fn(&Sample) -> Vector3<f64> + Copy + 'static) -> [
     ]
 }
 
-/// The UDE law's terms of a sample (zero for a sample of another law: a log holds one law).
-fn ude(s: &Sample) -> UdeTerms {
-    s.diagnostics.law.ude().copied().unwrap_or_default()
+/// One of the UDE law's terms of a sample, by reference (zero for a sample of another law: a
+/// log holds one law).
+fn ude<T: Default>(s: &Sample, term: impl Fn(&UdeTerms) -> T) -> T {
+    s.diagnostics.law.ude().map_or_else(T::default, term)
 }
 
-fn geometric(s: &Sample) -> GeometricTerms {
-    match s.diagnostics.law {
-        LawTerms::Geometric(g) => g,
-        LawTerms::Ude(_) => GeometricTerms::default(),
+/// One of the geometric law's terms of a sample, the same way.
+fn geometric<T: Default>(s: &Sample, term: impl Fn(&GeometricTerms) -> T) -> T {
+    match &s.diagnostics.law {
+        LawTerms::Geometric(g) => term(g),
+        LawTerms::Ude(_) => T::default(),
     }
 }
 
@@ -115,17 +117,19 @@ pub fn columns(law: &LawTerms) -> Vec<Column> {
     c.extend(vec3(col::BODY_RATE, |s| s.command.body_rates));
     match law {
         LawTerms::Ude(_) => {
-            c.extend(vec3(col::DELTA_L_HAT, |s| ude(s).delta_l_hat));
-            c.extend(vec3(col::DELTA_C_HAT, |s| ude(s).delta_c_hat));
-            c.push(scalar(col::T_X, |s| ude(s).t_x));
-            c.extend(vec3(col::E_R, |s| ude(s).e_r));
+            c.extend(vec3(col::DELTA_L_HAT, |s| ude(s, |u| u.delta_l_hat)));
+            c.extend(vec3(col::DELTA_C_HAT, |s| ude(s, |u| u.delta_c_hat)));
+            c.push(scalar(col::T_X, |s| ude(s, |u| u.t_x)));
+            c.extend(vec3(col::E_R, |s| ude(s, |u| u.e_r)));
         }
         LawTerms::Geometric(_) => {
-            c.extend(vec3(col::LOAD_FORCE_A, |s| geometric(s).load_force));
-            c.push(scalar(col::TENSION_DEMAND, |s| geometric(s).tension_demand));
-            c.extend(vec3(col::E_Q, |s| geometric(s).e_q));
-            c.extend(vec3(col::E_Q_DOT, |s| geometric(s).e_q_dot));
-            c.extend(vec3(col::E_ROT, |s| geometric(s).e_rot));
+            c.extend(vec3(col::LOAD_FORCE_A, |s| geometric(s, |g| g.load_force)));
+            c.push(scalar(col::TENSION_DEMAND, |s| {
+                geometric(s, |g| g.tension_demand)
+            }));
+            c.extend(vec3(col::E_Q, |s| geometric(s, |g| g.e_q)));
+            c.extend(vec3(col::E_Q_DOT, |s| geometric(s, |g| g.e_q_dot)));
+            c.extend(vec3(col::E_ROT, |s| geometric(s, |g| g.e_rot)));
         }
     }
     c.extend(vec3(col::D_LOAD, |s| s.forces.load));
