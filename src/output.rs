@@ -152,14 +152,15 @@ pub fn columns_of(samples: &[Sample]) -> Vec<Column> {
 }
 
 /// Write every `every`-th sample (from the first) as CSV rows, floats in their shortest
-/// round-trip form (the `ryu` crate: the same numbers as `{}` prints, written without the
-/// formatting machinery, which cost ~61,000 instructions a row).
+/// round-trip form: the fewest digits that read back to the same `f64` (the `zmij` crate;
+/// small and large magnitudes with an exponent, e.g. `1.5e-7`, `1e+21`). Through `format!` a
+/// row cost ~61,000 instructions, through `ryu` ~21,000, through `zmij` ~14,000.
 pub fn write_timeseries(path: &Path, samples: &[Sample], every: usize) -> std::io::Result<()> {
     let cols = columns_of(samples);
     let mut w = std::io::BufWriter::new(std::fs::File::create(path)?);
     let header: Vec<&str> = cols.iter().map(|c| c.0.as_str()).collect();
     writeln!(w, "{}", header.join(","))?;
-    let mut number = ryu::Buffer::new();
+    let mut number = zmij::Buffer::new();
     for s in samples.iter().step_by(every.max(1)) {
         for (i, (_, f)) in cols.iter().enumerate() {
             if i > 0 {

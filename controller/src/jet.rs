@@ -33,7 +33,11 @@ pub struct VJet<const N: usize> {
 
 /// `k!` as f64 (small k).
 pub fn factorial(k: usize) -> f64 {
-    (1..=k).map(|i| i as f64).product()
+    let mut f = 1.0;
+    for i in 2..k + 1 {
+        f *= i as f64;
+    }
+    f
 }
 
 impl<const N: usize> Jet<N> {
@@ -112,7 +116,10 @@ impl<const N: usize> Jet<N> {
         }
         y.c[0] = 1.0 / self.c[0];
         for k in 1..self.len {
-            let s: f64 = (1..=k).map(|j| self.c[j] * y.c[k - j]).sum();
+            let mut s = -0.0; // what `Iterator::sum` starts from, so the result is unchanged
+            for j in 1..k + 1 {
+                s += self.c[j] * y.c[k - j];
+            }
             y.c[k] = -s * y.c[0];
         }
         y
@@ -127,7 +134,10 @@ impl<const N: usize> Jet<N> {
         }
         y.c[0] = self.c[0].sqrt();
         for k in 1..self.len {
-            let s: f64 = (1..k).map(|j| y.c[j] * y.c[k - j]).sum();
+            let mut s = -0.0;
+            for j in 1..k {
+                s += y.c[j] * y.c[k - j];
+            }
             y.c[k] = (self.c[k] - s) / (2.0 * y.c[0]);
         }
         y
@@ -145,7 +155,7 @@ impl<const N: usize> Jet<N> {
         (s.c[0], c.c[0]) = self.c[0].sin_cos();
         for k in 1..self.len {
             let (mut ds, mut dc) = (0.0, 0.0);
-            for j in 1..=k {
+            for j in 1..k + 1 {
                 let ju = j as f64 * self.c[j];
                 ds += ju * c.c[k - j];
                 dc -= ju * s.c[k - j];
@@ -204,7 +214,11 @@ impl<const N: usize> Mul for Jet<N> {
         let mut out = Self::unknown();
         out.len = self.len.min(o.len);
         for k in 0..out.len {
-            out.c[k] = (0..=k).map(|j| self.c[j] * o.c[k - j]).sum();
+            let mut s = -0.0;
+            for j in 0..k + 1 {
+                s += self.c[j] * o.c[k - j];
+            }
+            out.c[k] = s;
         }
         out
     }
@@ -321,7 +335,7 @@ impl<const N: usize> VJet<N> {
         out.len = self.len.min(s.len);
         for k in 0..out.len {
             let mut acc = Vector3::zeros();
-            for j in 0..=k {
+            for j in 0..k + 1 {
                 acc += self.c[j] * s.c[k - j];
             }
             out.c[k] = acc;
@@ -334,7 +348,11 @@ impl<const N: usize> VJet<N> {
         let mut out = Jet::unknown();
         out.len = self.len.min(o.len);
         for k in 0..out.len {
-            out.c[k] = (0..=k).map(|j| self.c[j].dot(&o.c[k - j])).sum();
+            let mut s = -0.0;
+            for j in 0..k + 1 {
+                s += self.c[j].dot(&o.c[k - j]);
+            }
+            out.c[k] = s;
         }
         out
     }
@@ -345,7 +363,7 @@ impl<const N: usize> VJet<N> {
         out.len = self.len.min(o.len);
         for k in 0..out.len {
             let mut acc = Vector3::zeros();
-            for j in 0..=k {
+            for j in 0..k + 1 {
                 acc += self.c[j].cross(&o.c[k - j]);
             }
             out.c[k] = acc;

@@ -180,6 +180,9 @@ pub struct ConstantSpeed<C: SpaceCurve> {
     /// `γ` at arc lengths `i · L / ARC_TABLE_INTERVALS` over one period of length `L`
     /// (Newton's first guess, by cubic Hermite interpolation).
     inverse_table: Vec<f64>,
+    /// `dγ/ds · L/ARC_TABLE_INTERVALS = (L/ARC_TABLE_INTERVALS)/‖∂c/∂γ‖` at those knots: the
+    /// Hermite slopes, tabulated with them.
+    inverse_slopes: Vec<f64>,
 }
 
 impl<C: SpaceCurve> ConstantSpeed<C> {
@@ -190,6 +193,7 @@ impl<C: SpaceCurve> ConstantSpeed<C> {
             offset,
             arc_table: Vec::new(),
             inverse_table: Vec::new(),
+            inverse_slopes: Vec::new(),
         };
         let h = s.curve.speed_period() / ARC_TABLE_INTERVALS as f64;
         let mut acc = 0.0;
@@ -199,10 +203,12 @@ impl<C: SpaceCurve> ConstantSpeed<C> {
             s.arc_table.push(acc);
         }
         let length = acc;
+        let ds = length / ARC_TABLE_INTERVALS as f64;
         let mut gamma = 0.0;
         for i in 0..=ARC_TABLE_INTERVALS {
             gamma = s.solve_arc(i as f64 * length / ARC_TABLE_INTERVALS as f64, gamma);
             s.inverse_table.push(gamma);
+            s.inverse_slopes.push(ds / s.speed_at(gamma));
         }
         s
     }
@@ -257,8 +263,7 @@ impl<C: SpaceCurve> ConstantSpeed<C> {
         let i = (u.floor() as usize).min(ARC_TABLE_INTERVALS - 1);
         let (g0, g1) = (self.inverse_table[i], self.inverse_table[i + 1]);
         // Hermite interpolation with dγ/ds = 1/‖∂c/∂γ‖ at both knots.
-        let ds = length / ARC_TABLE_INTERVALS as f64;
-        let (d0, d1) = (ds / self.speed_at(g0), ds / self.speed_at(g1));
+        let (d0, d1) = (self.inverse_slopes[i], self.inverse_slopes[i + 1]);
         let x = u - i as f64;
         let (x2, x3) = (x * x, x * x * x);
         let guess = (2.0 * x3 - 3.0 * x2 + 1.0) * g0

@@ -40,7 +40,7 @@ type V = VJet<ORDERS>;
 const LEN_LOAD: usize = 4;
 const LEN_N: usize = 3;
 const LEN_OMEGA: usize = 2;
-/// Outer passes of the jet recursion: 3 are needed (see [`UdeController::evaluate`]); a guard.
+/// Outer passes of the jet recursion: 2 are needed (see [`UdeController::evaluate`]); a guard.
 const MAX_PASSES: usize = 6;
 
 /// The state the law is a function of: the x-system (2) and the two UDE filter states.
@@ -490,9 +490,13 @@ impl UdeController {
     /// Evaluate the law and all its derivatives at a model state. `r = R e3` is the measured
     /// thrust axis (it enters only the held attitude-error term `a_C`).
     ///
-    /// Each outer pass first extends the load states (`e_p, e_v, ϖ_L`) as far as the current
-    /// `n` allows, then evaluates the cable loop and extends `ω, ϖ_C` and then `n` by one order.
-    /// Three outer passes reach `ṙ_d`.
+    /// Each outer pass first extends `n` one order beyond `ω` (`ṅ = S(ω)n`), then the load
+    /// states (`e_p, e_v, ϖ_L`) as far as that `n` allows, then evaluates the cable loop and
+    /// extends `ω, ϖ_C` by one order. Two outer passes reach `ṙ_d`: the first, on the measured
+    /// `ω` alone, takes `n` to `ṅ` and the load states to `(ė_p…, ė_v…)` = 3rd, 2nd order and
+    /// gives `τ_x`, hence `ω̇`; the second takes `n` to `n̈`, the load states to 3rd order, and
+    /// gives `ṙ_d`. (Every coefficient is the same whatever the order of the passes: a
+    /// coefficient depends only on lower ones.)
     pub fn evaluate(
         &self,
         x0: &ModelState,
@@ -513,6 +517,11 @@ impl UdeController {
         let mut passes = 0;
         loop {
             passes += 1;
+            // ṅ = S(ω)n: `n` reaches one order beyond `ω` (at the first pass through the
+            // measured `ω`, so the load loop sees `ṅ` from the start).
+            while x.n.len < (x.omega.len + 1).min(LEN_N) {
+                x.n = V::integrate(x0.n, &x.omega.cross(&x.n), LEN_N);
+            }
             let load = loop {
                 let load = self.load_law(&x, &rf);
                 let (e_p_dot, e_v_dot, varpi_l_dot) = self.load_rates(&x, &load, &rf);
@@ -531,9 +540,6 @@ impl UdeController {
             let (omega_dot, varpi_c_dot) = self.cable_rates(&x, &law, r);
             x.omega = V::integrate(x0.omega, &omega_dot, LEN_OMEGA);
             x.varpi_c = V::integrate(x0.varpi_c, &varpi_c_dot, LEN_OMEGA);
-            while x.n.len < (x.omega.len + 1).min(LEN_N) {
-                x.n = V::integrate(x0.n, &x.omega.cross(&x.n), LEN_N);
-            }
         }
     }
 
