@@ -334,13 +334,18 @@ impl<const N: usize> VJet<N> {
         let mut out = Self::unknown();
         out.len = self.len.min(s.len);
         for k in 0..out.len {
-            let mut acc = Vector3::zeros();
-            for j in 0..k + 1 {
-                acc += self.c[j] * s.c[k - j];
-            }
-            out.c[k] = acc;
+            out.c[k] = self.mul_scalar_coefficient(s, k);
         }
         out
+    }
+    /// Coefficient `k` of [`VJet::mul_scalar`] (needs coefficients `0..=k` of both).
+    #[inline(always)]
+    pub fn mul_scalar_coefficient(&self, s: &Jet<N>, k: usize) -> Vector3<f64> {
+        let mut acc = Vector3::zeros();
+        for j in 0..k + 1 {
+            acc += self.c[j] * s.c[k - j];
+        }
+        acc
     }
     /// Dot product.
     #[inline(always)]
@@ -348,13 +353,18 @@ impl<const N: usize> VJet<N> {
         let mut out = Jet::unknown();
         out.len = self.len.min(o.len);
         for k in 0..out.len {
-            let mut s = -0.0;
-            for j in 0..k + 1 {
-                s += self.c[j].dot(&o.c[k - j]);
-            }
-            out.c[k] = s;
+            out.c[k] = self.dot_coefficient(o, k);
         }
         out
+    }
+    /// Coefficient `k` of [`VJet::dot`] (needs coefficients `0..=k` of both).
+    #[inline(always)]
+    pub fn dot_coefficient(&self, o: &Self, k: usize) -> f64 {
+        let mut s = -0.0; // what `Iterator::sum` starts from
+        for j in 0..k + 1 {
+            s += self.c[j].dot(&o.c[k - j]);
+        }
+        s
     }
     /// Cross product `self × o = S(self) o`.
     #[inline(always)]

@@ -5,8 +5,8 @@
 //!   `Δ̂_L = k_L (v_L + ϖ_L)`.
 //! - [`UdeController::cable_law`]: `n_d`, `ω_d`, `e_ω`, `W` (from (18)), the cable UDE
 //!   `Δ̂_C = k_C (S(n)ω + ϖ_C)`, `τ_x = W + Δ̂_C`, (7) `F_x`, `r_d`.
-//! - [`UdeController::load_rates`], [`UdeController::cable_rates`]: the x-system (8) along which
-//!   the law's derivatives are taken, and the UDE filter equations.
+//! - [`UdeController::extend_load_states`], [`UdeController::cable_rates`]: the x-system (8)
+//!   along which the law's derivatives are taken, and the UDE filter equations.
 //! - [`UdeController::model_constants`]: the one place that decides which model that is
 //!   (docs/control-law.md §4.3 disturbance-aware, with held constants `c_L`, `f_C`; disturbance-free; the
 //!   paper's nominal one).
@@ -121,6 +121,19 @@ struct LoadJets {
     w: V,
     /// `v_L = e_v + ṗ_d`.
     v_l: V,
+}
+
+impl LoadJets {
+    /// Nothing known yet: [`UdeController::load_law`] fills them in.
+    fn unknown() -> Self {
+        LoadJets {
+            f_xd: V::unknown(),
+            t_x: J::unknown(),
+            delta_l: V::unknown(),
+            w: V::unknown(),
+            v_l: V::unknown(),
+        }
+    }
 }
 
 /// Jets of the reference: `ṗ_d`, `p̈_d` to 3rd order each.
@@ -355,27 +368,48 @@ impl UdeController {
         self.numerical.as_ref()
     }
 
-    /// Load loop (Sec. IV-A) on jets: (13) `F_xd`, (10) `T_x`, and (14) `Δ̂_L = k_L (v_L + ϖ_L)`.
-    fn load_law(&self, x: &StateJets, rf: &RefJets) -> LoadJets {
+    /// Load loop (Sec. IV-A): (13) `F_xd`, (10) `T_x`, and (14) `Δ̂_L = k_L (v_L + ϖ_L)`, as
+    /// far as the state jets `x` are known.
+    ///
+    /// Written one Taylor coefficient `i` at a time (the coefficient `i` of a sum is the sum of
+    /// the coefficients `i`, of a product the Cauchy sum up to `i`): the load loop is evaluated
+    /// each time its states gain a coefficient, and each call computes only the coefficients
+    /// `load` does not have yet.
+    fn load_law(&self, x: &StateJets, rf: &RefJets, load: &mut LoadJets) {
         let p = &self.params;
         let (k, m) = (&p.gains, &p.model);
         // e = k_p e_p + e_v, w = e_p + k_p e_v + k_2 e.
-        let e = x.e_p * k.k_p + x.e_v;
-        let w = x.e_p + x.e_v * k.k_p + e * k.k_2;
-        let v_l = x.e_v + rf.v;
-        let mut delta_l = (v_l + x.varpi_l) * k.k_l;
-        if p.options.derivatives == DerivativeModel::PaperNominal {
-            delta_l = V::constant(delta_l.value());
+        for i in load.w.len..x.e_p.len.min(x.e_v.len) {
+            let e = x.e_p.c[i] * k.k_p + x.e_v.c[i];
+            load.w.c[i] = x.e_p.c[i] + x.e_v.c[i] * k.k_p + e * k.k_2;
+            load.w.len = i + 1;
         }
-        // (13) F_xd = -m_L [w + g e3 - p̈_d + Δ̂_L];  (10) T_x = nᵀF_xd.
-        let f_xd = (w - rf.a + delta_l).add_const(e3() * m.g) * (-m.m_l);
-        let t_x = x.n.dot(&f_xd);
-        LoadJets {
-            f_xd,
-            t_x,
-            delta_l,
-            w,
-            v_l,
+        // v_L = e_v + ṗ_d;  (14) Δ̂_L = k_L (v_L + ϖ_L), a constant in the paper's nominal model.
+        for i in load.v_l.len..x.e_v.len.min(rf.v.len) {
+            load.v_l.c[i] = x.e_v.c[i] + rf.v.c[i];
+            load.v_l.len = i + 1;
+        }
+        for i in load.delta_l.len..load.v_l.len.min(x.varpi_l.len) {
+            load.delta_l.c[i] = (load.v_l.c[i] + x.varpi_l.c[i]) * k.k_l;
+            load.delta_l.len = i + 1;
+            if p.options.derivatives == DerivativeModel::PaperNominal {
+                load.delta_l.len = ORDERS; // its higher coefficients stay zero
+                break;
+            }
+        }
+        // (13) F_xd = -m_L [w + g e3 - p̈_d + Δ̂_L].
+        for i in load.f_xd.len..load.w.len.min(rf.a.len).min(load.delta_l.len) {
+            let mut sum = load.w.c[i] - rf.a.c[i] + load.delta_l.c[i];
+            if i == 0 {
+                sum += e3() * m.g;
+            }
+            load.f_xd.c[i] = sum * (-m.m_l);
+            load.f_xd.len = i + 1;
+        }
+        // (10) T_x = nᵀF_xd.
+        for i in load.t_x.len..x.n.len.min(load.f_xd.len) {
+            load.t_x.c[i] = x.n.dot_coefficient(&load.f_xd, i);
+            load.t_x.len = i + 1;
         }
     }
 
@@ -439,24 +473,58 @@ impl UdeController {
         }
     }
 
-    /// Load-state rates along the model: `ė_p = e_v`, `ė_v = T_x n/m_L + g e3 - p̈_d + c_L`
-    /// ((8) with the unknown part of `Δ_Lx` held at `c_L`, docs/control-law.md §4.3; `c_L = 0` in the disturbance-free model's),
+    /// Load-state rates along the model, and the load states extended by them as far as
+    /// `load` allows (`x(t) = x0`, `ẋ = rate`: coefficient `i + 1` of `x` is coefficient `i` of
+    /// the rate over `i + 1`). Returns whether any state gained a coefficient.
+    ///
+    /// `ė_p = e_v`, `ė_v = T_x n/m_L + g e3 - p̈_d + c_L` ((8) with the unknown part of `Δ_Lx`
+    /// held at `c_L`, docs/control-law.md §4.3; `c_L = 0` in the disturbance-free model's),
     /// `ϖ̇_L = -k_L ϖ_L - k_L v_L - F_xd/m_L - g e3`.
     /// Paper's nominal model instead: `ė_v = -w`.
-    fn load_rates(&self, x: &StateJets, load: &LoadJets, rf: &RefJets) -> (V, V, V) {
+    fn extend_load_states(&self, x: &mut StateJets, load: &LoadJets, rf: &RefJets) -> bool {
         let p = &self.params;
         let (k, m) = (&p.gains, &p.model);
-        let e_v_dot = match p.options.derivatives {
-            DerivativeModel::DisturbanceAware
-            | DerivativeModel::DisturbanceFree
-            | DerivativeModel::Numerical => {
-                (x.n.mul_scalar(&load.t_x) * (1.0 / m.m_l) - rf.a + x.c_l).add_const(e3() * m.g)
+        let nominal = p.options.derivatives == DerivativeModel::PaperNominal;
+        let e_v_dot = |i: usize| {
+            if nominal {
+                return load.w.c[i] * -1.0;
             }
-            DerivativeModel::PaperNominal => -load.w,
+            let mut rate =
+                x.n.mul_scalar_coefficient(&load.t_x, i) * (1.0 / m.m_l) - rf.a.c[i] + x.c_l.c[i];
+            if i == 0 {
+                rate += e3() * m.g;
+            }
+            rate
         };
-        let varpi_l_dot = (x.varpi_l * (-k.k_l) - load.v_l * k.k_l - load.f_xd * (1.0 / m.m_l))
-            .add_const(-e3() * m.g);
-        (x.e_v, e_v_dot, varpi_l_dot)
+        let e_v_dot_len = if nominal {
+            load.w.len
+        } else {
+            x.n.len.min(load.t_x.len).min(rf.a.len).min(x.c_l.len)
+        };
+        let varpi_l_dot = |i: usize| {
+            let mut rate =
+                x.varpi_l.c[i] * (-k.k_l) - load.v_l.c[i] * k.k_l - load.f_xd.c[i] * (1.0 / m.m_l);
+            if i == 0 {
+                rate += -e3() * m.g;
+            }
+            rate
+        };
+        let varpi_l_dot_len = x.varpi_l.len.min(load.v_l.len).min(load.f_xd.len);
+        let lens = [x.e_p.len, x.e_v.len, x.varpi_l.len];
+        let new_lens = [x.e_v.len, e_v_dot_len, varpi_l_dot_len].map(|r| (r + 1).min(LEN_LOAD));
+        let mut next = (x.e_p, x.e_v, x.varpi_l);
+        for i in lens[0]..new_lens[0] {
+            next.0.c[i] = x.e_v.c[i - 1] / i as f64;
+        }
+        for i in lens[1]..new_lens[1] {
+            next.1.c[i] = e_v_dot(i - 1) / i as f64;
+        }
+        for i in lens[2]..new_lens[2] {
+            next.2.c[i] = varpi_l_dot(i - 1) / i as f64;
+        }
+        (next.0.len, next.1.len, next.2.len) = (new_lens[0], new_lens[1], new_lens[2]);
+        (x.e_p, x.e_v, x.varpi_l) = next;
+        new_lens != lens
     }
 
     /// Cable-state rates along the model: `ω̇ = S(n) τ_x + a_C + S(n) f_C` with
@@ -514,6 +582,7 @@ impl UdeController {
             c_l: V::constant(x0.c_l),
             f_c: V::constant(x0.f_c),
         };
+        let mut load = LoadJets::unknown();
         let mut passes = 0;
         loop {
             passes += 1;
@@ -522,17 +591,13 @@ impl UdeController {
             while x.n.len < (x.omega.len + 1).min(LEN_N) {
                 x.n = V::integrate(x0.n, &x.omega.cross(&x.n), LEN_N);
             }
-            let load = loop {
-                let load = self.load_law(&x, &rf);
-                let (e_p_dot, e_v_dot, varpi_l_dot) = self.load_rates(&x, &load, &rf);
-                let e_p = V::integrate(x0.e_p, &e_p_dot, LEN_LOAD);
-                let e_v = V::integrate(x0.e_v, &e_v_dot, LEN_LOAD);
-                let varpi_l = V::integrate(x0.varpi_l, &varpi_l_dot, LEN_LOAD);
-                if (e_p.len, e_v.len, varpi_l.len) == (x.e_p.len, x.e_v.len, x.varpi_l.len) {
-                    break load;
+            // the load loop and its states, one Taylor coefficient a round, as far as `n` allows
+            loop {
+                self.load_law(&x, &rf, &mut load);
+                if !self.extend_load_states(&mut x, &load, &rf) {
+                    break;
                 }
-                (x.e_p, x.e_v, x.varpi_l) = (e_p, e_v, varpi_l);
-            };
+            }
             let law = self.cable_law(&x, &load, passes, None);
             if (law.r_d.len >= 2 && law.f_xd.len >= LEN_LOAD) || passes >= MAX_PASSES {
                 return law;
@@ -572,7 +637,8 @@ impl UdeController {
             rates: [Vector3::zeros(); 3],
             seen: [0; 3],
         };
-        let mut load = self.load_law(&x, &rf);
+        let mut load = LoadJets::unknown();
+        self.load_law(&x, &rf, &mut load);
         let f_xd = load.f_xd.value();
         let f_xd_dot = NumericalDerivatives::rate(&prev, &mut next, 0, t, f_xd, cutoff);
         load.f_xd = V::from_derivs(&[f_xd, f_xd_dot]);
