@@ -22,6 +22,23 @@ pub struct Measurement {
 impl Measurement {
     /// The name of the first non-finite field, if any.
     pub fn first_non_finite(&self) -> Option<&'static str> {
+        // Fast path: `x * 0` is ±0 for every finite `x` and NaN otherwise, and a sum of zeros
+        // cannot overflow, so the sum is 0 exactly when every field is finite.
+        let vectors = [
+            &self.load_position,
+            &self.load_velocity,
+            &self.quad_position,
+            &self.quad_velocity,
+        ];
+        let probe: f64 = vectors
+            .iter()
+            .flat_map(|v| v.iter())
+            .map(|x| x * 0.0)
+            .sum::<f64>()
+            + self.attitude.iter().map(|x| x * 0.0).sum::<f64>();
+        if probe == 0.0 {
+            return None;
+        }
         let fields = [
             ("load_position", self.load_position),
             ("load_velocity", self.load_velocity),

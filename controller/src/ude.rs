@@ -485,7 +485,8 @@ impl UdeController {
         let p = &self.params;
         let (k, m) = (&p.gains, &p.model);
         let nominal = p.options.derivatives == DerivativeModel::PaperNominal;
-        let e_v_dot = |i: usize| {
+        // coefficient i of ė_v, known for i < e_v_dot_len
+        let e_v_dot = |x: &StateJets, i: usize| {
             if nominal {
                 return load.w.c[i] * -1.0;
             }
@@ -501,7 +502,8 @@ impl UdeController {
         } else {
             x.n.len.min(load.t_x.len).min(rf.a.len).min(x.c_l.len)
         };
-        let varpi_l_dot = |i: usize| {
+        // coefficient i of ϖ̇_L, known for i < varpi_l_dot_len
+        let varpi_l_dot = |x: &StateJets, i: usize| {
             let mut rate =
                 x.varpi_l.c[i] * (-k.k_l) - load.v_l.c[i] * k.k_l - load.f_xd.c[i] * (1.0 / m.m_l);
             if i == 0 {
@@ -510,20 +512,20 @@ impl UdeController {
             rate
         };
         let varpi_l_dot_len = x.varpi_l.len.min(load.v_l.len).min(load.f_xd.len);
+        // every rate is taken on the states as they are (each reads coefficients below the
+        // ones written here)
         let lens = [x.e_p.len, x.e_v.len, x.varpi_l.len];
         let new_lens = [x.e_v.len, e_v_dot_len, varpi_l_dot_len].map(|r| (r + 1).min(LEN_LOAD));
-        let mut next = (x.e_p, x.e_v, x.varpi_l);
         for i in lens[0]..new_lens[0] {
-            next.0.c[i] = x.e_v.c[i - 1] / i as f64;
+            x.e_p.c[i] = x.e_v.c[i - 1] / i as f64;
         }
         for i in lens[1]..new_lens[1] {
-            next.1.c[i] = e_v_dot(i - 1) / i as f64;
+            x.e_v.c[i] = e_v_dot(x, i - 1) / i as f64;
         }
         for i in lens[2]..new_lens[2] {
-            next.2.c[i] = varpi_l_dot(i - 1) / i as f64;
+            x.varpi_l.c[i] = varpi_l_dot(x, i - 1) / i as f64;
         }
-        (next.0.len, next.1.len, next.2.len) = (new_lens[0], new_lens[1], new_lens[2]);
-        (x.e_p, x.e_v, x.varpi_l) = next;
+        (x.e_p.len, x.e_v.len, x.varpi_l.len) = (new_lens[0], new_lens[1], new_lens[2]);
         new_lens != lens
     }
 
@@ -680,17 +682,18 @@ impl UdeController {
         }
     }
 
-    /// The model state the law sees for a measurement, with given filter states.
+    /// The model state the law sees for a measurement, its cable state `(n, ω)`
+    /// ([`cable_state`]), and given filter states.
     fn model_state(
         &self,
         m: &Measurement,
+        (n, omega): (Vector3<f64>, Vector3<f64>),
         reference: &TrajectoryPoint,
         filters: &UdeFilters,
-    ) -> Result<ModelState, ControlError> {
-        let (n, omega) = cable_state(m)?;
+    ) -> ModelState {
         let k = &self.params.gains;
         let (c_l, f_c) = self.model_constants(filters);
-        Ok(ModelState {
+        ModelState {
             e_p: m.load_position - reference.p[0],
             e_v: m.load_velocity - reference.p[1],
             n,
@@ -699,7 +702,7 @@ impl UdeController {
             varpi_c: varpi(&filters.delta_c, &filters.y_c, k.k_c),
             c_l,
             f_c,
-        })
+        }
     }
 }
 
@@ -825,7 +828,7 @@ impl Controller for UdeController {
         check_inputs(t, m, reference)?;
         let (n, omega) = cable_state(m)?;
         let filters = self.filters_at(t, &m.load_velocity, &n.cross(&omega))?;
-        let x = self.model_state(m, reference, &filters)?;
+        let x = self.model_state(m, (n, omega), reference, &filters);
         let r = m.attitude * e3();
         let (law, numerical) = self.law_at(&x, reference, &r, t);
         let command = self.command(&law, &m.attitude);
