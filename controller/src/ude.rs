@@ -563,8 +563,8 @@ impl UdeController {
     /// Each outer pass first extends `n` one order beyond `ω` (`ṅ = S(ω)n`), then the load
     /// states (`e_p, e_v, ϖ_L`) as far as that `n` allows, then evaluates the cable loop and
     /// extends `ω, ϖ_C` by one order. Two outer passes reach `ṙ_d`: the first, on the measured
-    /// `ω` alone, takes `n` to `ṅ` and the load states to `(ė_p…, ė_v…)` = 3rd, 2nd order and
-    /// gives `τ_x`, hence `ω̇`; the second takes `n` to `n̈`, the load states to 3rd order, and
+    /// `ω` alone, knows `ṅ`, takes `e_p` and `ϖ_L` to their 3rd derivative and `e_v` to its 2nd,
+    /// and gives `τ_x`, hence `ω̇`; the second knows `n̈`, takes `e_v` to its 3rd derivative, and
     /// gives `ṙ_d`. (Every coefficient is the same whatever the order of the passes: a
     /// coefficient depends only on lower ones.)
     pub fn evaluate(
