@@ -7,26 +7,19 @@ use qsls::sweep::{Vary, sweep};
 fn sweep_is_reproducible_draws_in_range_and_counts_failures() {
     let vary: Vec<Vary> = vec!["plant.model.m_l=0.04..0.06".parse().unwrap()];
     let sets = vec!["duration_s=10".to_string(), "window_s=[5,10]".to_string()];
-    let a = sweep(
-        "sim-lissajous",
-        6,
-        &vary,
-        &sets,
-        &Overrides::default(),
-        3,
-        false,
-    )
-    .unwrap();
-    let b = sweep(
-        "sim-lissajous",
-        6,
-        &vary,
-        &sets,
-        &Overrides::default(),
-        3,
-        false,
-    )
-    .unwrap();
+    let run = || {
+        sweep(
+            "sim-lissajous",
+            6,
+            &vary,
+            &sets,
+            &Overrides::default(),
+            3,
+            false,
+        )
+        .unwrap()
+    };
+    let (a, b) = (run(), run());
     assert_eq!(a.stats.failures, 0);
     for (x, y) in a.runs.iter().zip(&b.runs) {
         assert_eq!(
