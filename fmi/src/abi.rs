@@ -1046,8 +1046,9 @@ mod tests {
                 b.finish()
             })
         }
-        fn guid() -> &'static str {
-            "{panicky}"
+        fn described() -> &'static crate::description::Described {
+            static D: OnceLock<crate::description::Described> = OnceLock::new();
+            D.get_or_init(|| crate::description::Described::new(Self::info(), Self::variables()))
         }
         fn new() -> Self {
             Panicky {

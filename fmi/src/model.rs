@@ -1,7 +1,7 @@
 //! What an FMU's model must provide to the shared plumbing ([`FmuModel`]), and the checks every
 //! model's variables get the same way.
 
-use crate::description::ModelInfo;
+use crate::description::{Described, ModelInfo};
 use crate::variables::{Causality, Kind, Variability, Variables};
 
 /// Whether the experiment is initialised (fixed parameters frozen).
@@ -29,8 +29,22 @@ pub trait FmuModel: Clone + Sized + 'static {
     fn info() -> &'static ModelInfo;
     /// The variable table (built once per process).
     fn variables() -> &'static Variables<Self::Bind>;
-    /// The GUID (computed once per process, see [`crate::description::guid_of`]).
-    fn guid() -> &'static str;
+    /// The description and its GUID, computed once per process from [`FmuModel::info`] and
+    /// [`FmuModel::variables`] (a `OnceLock` of [`Described::new`]: the one static each model
+    /// keeps).
+    fn described() -> &'static Described;
+    /// The GUID (see [`crate::description::guid_of`]).
+    fn guid() -> &'static str {
+        &Self::described().guid
+    }
+    /// `modelDescription.xml`.
+    fn model_description() -> &'static str {
+        &Self::described().xml
+    }
+    /// `documentation/index.html`.
+    fn documentation_html() -> String {
+        crate::description::documentation_html(Self::info(), Self::variables())
+    }
     /// Every variable at its start value: the just-instantiated model.
     fn new() -> Self;
     /// Value of each variable, by value reference (Integers stored exactly as f64).

@@ -3,7 +3,8 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use qsls_fmi::host::{FmiLibrary, HostInstance};
-use qsls_fmu::description::guid;
+use qsls_fmi::model::FmuModel;
+use qsls_fmu::model::Model;
 use qsls_fmu::variables::variables;
 use std::hint::black_box;
 
@@ -22,7 +23,7 @@ fn library() -> FmiLibrary {
 fn do_step(c: &mut Criterion) {
     let lib = library();
     let ix = variables().index;
-    let inst = HostInstance::new(&lib, "bench", guid(), false).unwrap();
+    let inst = HostInstance::new(&lib, "bench", Model::guid(), false).unwrap();
     let mut inputs: Vec<u32> = Vec::new();
     for g in [
         ix.load_position,

@@ -38,22 +38,8 @@ with its gains <code>geometric.*</code>; the other items are the UDE law's basel
 <li>FMU state can be saved, restored and serialised; <code>fmi2Reset</code> returns the instance to how it was instantiated.</li></ul>\n",
 );
 
-fn described() -> &'static Described {
+/// The description and GUID, computed once per process (see `FmuModel::described`).
+pub fn described() -> &'static Described {
     static DESCRIBED: OnceLock<Described> = OnceLock::new();
     DESCRIBED.get_or_init(|| Described::new(info(), &variables().table))
-}
-
-/// The GUID (computed once per process).
-pub fn guid() -> &'static str {
-    &described().guid
-}
-
-/// `modelDescription.xml` (computed once per process).
-pub fn model_description() -> &'static str {
-    &described().xml
-}
-
-/// `documentation/index.html`.
-pub fn documentation_html() -> String {
-    qsls_fmi::description::documentation_html(info(), &variables().table)
 }

@@ -9,7 +9,8 @@ use qsls::disturbance::{DisturbanceConfig, Disturbances};
 use qsls::plant::Plant;
 use qsls::plant::analytic::{InitialState, PaperPlant};
 use qsls_fmi::host::{FmiLibrary, HostInstance};
-use qsls_fmu::description::guid;
+use qsls_fmi::model::FmuModel;
+use qsls_fmu::model::Model;
 use qsls_fmu::model::{attitude_from_quaternion, quaternion_from_attitude};
 use qsls_fmu::variables::{Index, variables};
 use std::ffi::c_int;
@@ -255,7 +256,7 @@ fn closed_loop_matches_in_process_with(
     steps: usize,
 ) {
     let lib = lib();
-    let inst = HostInstance::new(&lib, "a", guid(), false).unwrap();
+    let inst = HostInstance::new(&lib, "a", Model::guid(), false).unwrap();
     let config = DisturbanceConfig {
         seed: 1,
         brownian,
@@ -318,7 +319,7 @@ fn expect_error(inst: &HostInstance, status: c_int, want: c_int, needle: &str) {
 }
 
 fn running(lib: &FmiLibrary) -> (HostInstance<'_>, Rig) {
-    let inst = HostInstance::new(lib, "bad", guid(), false).unwrap();
+    let inst = HostInstance::new(lib, "bad", Model::guid(), false).unwrap();
     let rig = Rig::new(3);
     rig.start(&inst);
     (inst, rig)
@@ -347,7 +348,7 @@ fn non_positive_and_absurd_masses_and_cable_lengths_are_refused_with_their_range
         (vr("model.m_q"), "model.m_q"),
         (vr("model.ell"), "model.ell"),
     ] {
-        let inst = HostInstance::new(&lib, "m", guid(), false).unwrap();
+        let inst = HostInstance::new(&lib, "m", Model::guid(), false).unwrap();
         unsafe { (lib.enter_initialization_mode)(inst.c) };
         expect_error(
             &inst,
@@ -355,9 +356,9 @@ fn non_positive_and_absurd_masses_and_cable_lengths_are_refused_with_their_range
             ERROR,
             &format!("{name} = 0 is outside its admissible range (0, "),
         );
-        let inst = HostInstance::new(&lib, "m", guid(), false).unwrap();
+        let inst = HostInstance::new(&lib, "m", Model::guid(), false).unwrap();
         expect_error(&inst, inst.set_real(&[vr as u32], &[-1.0]), ERROR, name);
-        let inst = HostInstance::new(&lib, "m", guid(), false).unwrap();
+        let inst = HostInstance::new(&lib, "m", Model::guid(), false).unwrap();
         expect_error(
             &inst,
             inst.set_real(&[vr as u32], &[1e9]),
@@ -389,7 +390,7 @@ fn wrong_guid_and_null_callbacks_give_no_instance() {
         .unwrap();
     assert!(err.contains("does not match"), "{err}");
     let name = c"n";
-    let g = std::ffi::CString::new(guid()).unwrap();
+    let g = std::ffi::CString::new(Model::guid()).unwrap();
     let c = unsafe {
         (lib.instantiate)(
             name.as_ptr(),
@@ -403,7 +404,7 @@ fn wrong_guid_and_null_callbacks_give_no_instance() {
     };
     assert!(c.is_null());
     // Model Exchange is refused too
-    let inst = HostInstance::new(&lib, "x", guid(), false).unwrap();
+    let inst = HostInstance::new(&lib, "x", Model::guid(), false).unwrap();
     let cb = inst._callbacks_ptr();
     let c = unsafe { (lib.instantiate)(name.as_ptr(), 0, g.as_ptr(), std::ptr::null(), cb, 0, 0) };
     assert!(c.is_null());
@@ -435,7 +436,7 @@ fn unknown_value_references_null_arrays_and_outputs_are_refused() {
         ERROR,
         "is an output",
     );
-    let inst = HostInstance::new(&lib, "k", guid(), false).unwrap();
+    let inst = HostInstance::new(&lib, "k", Model::guid(), false).unwrap();
     let v: c_int = 7;
     let s = unsafe { (lib.set_integer)(inst.c, &(ix().trajectory_kind as u32), 1, &v) };
     expect_error(
@@ -470,7 +471,7 @@ fn fixed_parameters_cannot_change_after_initialisation_but_tunable_gains_can() {
 #[test]
 fn calls_out_of_order_are_refused_and_leave_the_instance_usable() {
     let lib = lib();
-    let inst = HostInstance::new(&lib, "o", guid(), false).unwrap();
+    let inst = HostInstance::new(&lib, "o", Model::guid(), false).unwrap();
     expect_error(&inst, inst.do_step(0.0, H), ERROR, "illegal call sequence");
     let s = unsafe { (lib.exit_initialization_mode)(inst.c) };
     expect_error(
@@ -566,7 +567,7 @@ fn a_state_of_an_older_format_version_is_refused_with_its_version() {
 }
 
 fn run_alone(lib: &FmiLibrary, seed: u64, steps: usize) -> Vec<[f64; 4]> {
-    let inst = HostInstance::new(lib, "alone", guid(), false).unwrap();
+    let inst = HostInstance::new(lib, "alone", Model::guid(), false).unwrap();
     let mut rig = Rig::new(seed);
     rig.start(&inst);
     (0..steps).map(|_| rig.step(&inst)).collect()
@@ -579,8 +580,8 @@ fn interleaved_and_threaded_instances_are_independent() {
     let (ref_a, ref_b) = (run_alone(&lib, 11, steps), run_alone(&lib, 12, steps));
     // interleaved in one thread
     let (ia, ib) = (
-        HostInstance::new(&lib, "a", guid(), false).unwrap(),
-        HostInstance::new(&lib, "b", guid(), false).unwrap(),
+        HostInstance::new(&lib, "a", Model::guid(), false).unwrap(),
+        HostInstance::new(&lib, "b", Model::guid(), false).unwrap(),
     );
     let (mut ra, mut rb) = (Rig::new(11), Rig::new(12));
     ra.start(&ia);
@@ -623,7 +624,7 @@ fn state_round_trips_carry_the_numerical_differentiator_and_the_geometric_law() 
 
 fn state_round_trips(integers: &[(usize, i32)]) {
     let lib = lib();
-    let inst = HostInstance::new(&lib, "s", guid(), false).unwrap();
+    let inst = HostInstance::new(&lib, "s", Model::guid(), false).unwrap();
     let mut rig = Rig::new(5);
     rig.start_with(&inst, integers);
     for _ in 0..1500 {
@@ -656,7 +657,7 @@ fn state_round_trips(integers: &[(usize, i32)]) {
     let second: Vec<_> = (0..1000).map(|_| r2.step(&inst)).collect();
     assert_eq!(first, second, "set FMU state");
     // restore from bytes into another instance
-    let other = HostInstance::new(&lib, "t", guid(), false).unwrap();
+    let other = HostInstance::new(&lib, "t", Model::guid(), false).unwrap();
     unsafe {
         assert_eq!(
             (lib.deserialize)(other.c, bytes.as_ptr(), size, &mut restored),
@@ -676,7 +677,7 @@ fn state_round_trips(integers: &[(usize, i32)]) {
 fn reset_and_rerun_equals_a_fresh_instance() {
     let lib = lib();
     let fresh = run_alone(&lib, 9, 1500);
-    let inst = HostInstance::new(&lib, "r", guid(), false).unwrap();
+    let inst = HostInstance::new(&lib, "r", Model::guid(), false).unwrap();
     let mut rig = Rig::new(4);
     rig.start(&inst);
     // change a tunable, run a while, then reset

@@ -1,7 +1,8 @@
 //! The committed `modelDescription.xml` is the one the variable table generates, and its GUID
 //! is the hash of its own content.
 
-use qsls_fmu::description::{guid, model_description};
+use qsls_fmi::model::FmuModel;
+use qsls_fmu::model::Model;
 use qsls_fmu::variables::{Causality, UNITS, variables};
 use sha2::{Digest, Sha256};
 
@@ -13,7 +14,7 @@ fn committed() -> String {
 #[test]
 fn committed_model_description_is_current() {
     assert!(
-        committed() == model_description(),
+        committed() == Model::model_description(),
         "modelDescription.xml is stale: regenerate it with `make fmu` and commit it"
     );
 }
@@ -21,7 +22,7 @@ fn committed_model_description_is_current() {
 #[test]
 fn guid_is_the_hash_of_the_description_without_it() {
     let xml = committed();
-    let g = guid();
+    let g = Model::guid();
     assert!(xml.contains(&format!("guid=\"{g}\"")));
     let blank = xml.replacen(&format!("guid=\"{g}\""), "guid=\"\"", 1);
     let h: String = Sha256::digest(blank.as_bytes())

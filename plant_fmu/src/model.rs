@@ -198,8 +198,8 @@ impl FmuModel for PlantModel {
     fn variables() -> &'static qsls_fmi::variables::Variables<Bind> {
         &variables().table
     }
-    fn guid() -> &'static str {
-        crate::description::guid()
+    fn described() -> &'static qsls_fmi::description::Described {
+        crate::description::described()
     }
     fn new() -> Self {
         let vars = variables();

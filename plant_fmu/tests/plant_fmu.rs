@@ -7,7 +7,9 @@ use controller::{Choice, Controller, Measurement};
 use nalgebra::Vector3;
 use qsls::scenario::{self, Overrides, PlantKind, Scenario};
 use qsls_fmi::host::{FmiLibrary, HostInstance};
-use qsls_plant_fmu::description::{MUJOCO_LIBRARY, guid};
+use qsls_fmi::model::FmuModel;
+use qsls_plant_fmu::description::MUJOCO_LIBRARY;
+use qsls_plant_fmu::model::PlantModel;
 use qsls_plant_fmu::variables::{Index, variables};
 use std::ffi::c_int;
 use std::path::PathBuf;
@@ -102,7 +104,7 @@ fn measurement(inst: &HostInstance) -> Measurement {
 /// process over `seconds`: the load positions at each control step.
 fn fly_fmu(s: &Scenario, kind: PlantKind, seconds: f64) -> Vec<Vector3<f64>> {
     let lib = lib();
-    let inst = HostInstance::new(&lib, "plant", guid(), false).unwrap();
+    let inst = HostInstance::new(&lib, "plant", PlantModel::guid(), false).unwrap();
     let integers = [
         (vr("plant.kind"), kind.value() as i32),
         (vr("disturbance.seed"), s.disturbance.seed as i32),
@@ -230,11 +232,11 @@ fn bad_parameters_and_inputs_are_refused_with_a_log_line_and_the_host_lives() {
             "plant.dt = 0 is outside its admissible range",
         ),
     ] {
-        let inst = HostInstance::new(&lib, "bad", guid(), false).unwrap();
+        let inst = HostInstance::new(&lib, "bad", PlantModel::guid(), false).unwrap();
         assert_eq!(inst.set_real(&[vr(name)], &[value]), ERROR);
         assert!(inst.log_text().contains(needle), "{}", inst.log_text());
     }
-    let inst = HostInstance::new(&lib, "bad", guid(), false).unwrap();
+    let inst = HostInstance::new(&lib, "bad", PlantModel::guid(), false).unwrap();
     let s = unsafe { (lib.set_integer)(inst.c, &vr("plant.kind"), 1, &7) };
     assert_eq!(s, ERROR);
     assert!(
@@ -243,14 +245,14 @@ fn bad_parameters_and_inputs_are_refused_with_a_log_line_and_the_host_lives() {
         "{}",
         inst.log_text()
     );
-    let inst = HostInstance::new(&lib, "nan", guid(), false).unwrap();
+    let inst = HostInstance::new(&lib, "nan", PlantModel::guid(), false).unwrap();
     assert_eq!(inst.initialize(0.0, &[], &[]), OK);
     assert_eq!(inst.set_real(&[ix().thrust as u32], &[f64::NAN]), ERROR);
     assert!(
         inst.log_text()
             .contains("command.thrust = NaN is not finite")
     );
-    let inst = HostInstance::new(&lib, "step", guid(), false).unwrap();
+    let inst = HostInstance::new(&lib, "step", PlantModel::guid(), false).unwrap();
     assert_eq!(inst.initialize(0.0, &[], &[]), OK);
     assert_eq!(inst.do_step(0.0, 0.0), ERROR);
     assert!(
@@ -262,7 +264,7 @@ fn bad_parameters_and_inputs_are_refused_with_a_log_line_and_the_host_lives() {
 #[test]
 fn a_quadrotor_pushed_onto_the_load_slackens_the_cable_and_it_is_reported_not_an_error() {
     let lib = lib();
-    let inst = HostInstance::new(&lib, "slack", guid(), false).unwrap();
+    let inst = HostInstance::new(&lib, "slack", PlantModel::guid(), false).unwrap();
     // the rigid plant at hover thrust, no disturbance, the quadrotor pushed down by 5 N (an
     // external force input) so that it falls onto the load
     let integers = [
@@ -300,7 +302,7 @@ fn a_quadrotor_pushed_onto_the_load_slackens_the_cable_and_it_is_reported_not_an
 fn state_saved_mid_flight_and_restored_continues_bit_identically() {
     for kind in [PlantKind::Analytic, PlantKind::Rigid, PlantKind::Mujoco] {
         let lib = lib();
-        let inst = HostInstance::new(&lib, "s", guid(), false).unwrap();
+        let inst = HostInstance::new(&lib, "s", PlantModel::guid(), false).unwrap();
         assert_eq!(
             inst.initialize(0.0, &[], &[(vr("plant.kind"), kind.value() as i32)]),
             OK

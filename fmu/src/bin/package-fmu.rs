@@ -11,21 +11,23 @@
 //! to an existing `.fmu`. `make fmu` runs the first form; `--description-copy` refreshes the
 //! committed top-level `modelDescription.xml`.
 
+use qsls_fmi::model::FmuModel;
 use qsls_fmi::package::{PackageArgs, main_with, package};
-use qsls_fmu::description::{MODEL_IDENTIFIER, documentation_html, model_description};
+use qsls_fmu::description::MODEL_IDENTIFIER;
+use qsls_fmu::model::Model;
 use std::process::ExitCode;
 
 const USAGE: &str = "usage: package-fmu OUT_FMU [--description-copy PATH] --add-binary TARGET LIB [...]\n       package-fmu --into EXISTING_FMU --add-binary TARGET LIB [...]";
 
 fn run(args: &[String]) -> Result<(), String> {
     let a = PackageArgs::parse(args, &[], USAGE)?;
-    let xml = model_description();
+    let xml = Model::model_description();
     if let Some(copy) = &a.description_copy {
         std::fs::write(copy, xml).map_err(|e| format!("cannot write {copy}: {e}"))?;
     }
     println!(
         "{}",
-        package(&a, MODEL_IDENTIFIER, xml, &documentation_html(), &[])?
+        package(&a, MODEL_IDENTIFIER, xml, &Model::documentation_html(), &[])?
     );
     Ok(())
 }

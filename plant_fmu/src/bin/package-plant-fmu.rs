@@ -8,10 +8,10 @@
 //! `--mujoco` is the MuJoCo library the Linux binary loads through its `$ORIGIN` run path; it
 //! goes into `binaries/linux64/` beside it. Run by `make fmu`.
 
+use qsls_fmi::model::FmuModel;
 use qsls_fmi::package::{PackageArgs, main_with, package};
-use qsls_plant_fmu::description::{
-    MODEL_IDENTIFIER, MUJOCO_LIBRARY, documentation_html, model_description,
-};
+use qsls_plant_fmu::description::{MODEL_IDENTIFIER, MUJOCO_LIBRARY};
+use qsls_plant_fmu::model::PlantModel;
 use std::path::Path;
 use std::process::ExitCode;
 
@@ -24,10 +24,16 @@ fn run(args: &[String]) -> Result<(), String> {
         (_, m) => m.map(Path::new),
     };
     let extra: Vec<(&str, &Path)> = mujoco.map(|m| (MUJOCO_LIBRARY, m)).into_iter().collect();
-    let xml = model_description();
+    let xml = PlantModel::model_description();
     println!(
         "{}",
-        package(&a, MODEL_IDENTIFIER, xml, &documentation_html(), &extra)?
+        package(
+            &a,
+            MODEL_IDENTIFIER,
+            xml,
+            &PlantModel::documentation_html(),
+            &extra
+        )?
     );
     Ok(())
 }
