@@ -83,7 +83,15 @@ fn small_swing_period_matches_theory_in_both_plants() {
 /// the rigid plant from the same state for 1 s.
 #[test]
 fn open_loop_replay_agrees_between_mujoco_and_the_rigid_plant() {
-    replay(VehicleParams::default(), "centred tether");
+    replay(VehicleParams::default(), "centred tether, Euler");
+}
+
+/// The same with MuJoCo's RK4, kept by parameter.
+#[test]
+fn open_loop_replay_agrees_between_mujoco_rk4_and_the_rigid_plant() {
+    let mut v = VehicleParams::default();
+    v.mujoco.integrator = mujoco_plant::Integrator::Rk4;
+    replay(v, "centred tether, RK4");
 }
 
 /// With the tether 1 cm forward of and 2 cm below the centre of mass (Fig 1c) the cable torques

@@ -1,11 +1,21 @@
 //! The plant simulated by MuJoCo 3.17: physics at `VehicleParams::timestep`, the flight
 //! controller (rate loop and mixer) run before every physics step, disturbances as
 //! `xfrc_applied`, state reported in the paper's frame (conversion in `frame.rs` only).
+//!
+//! Velocities of the first-order integrators. `Euler` and `implicitfast` update the velocity
+//! first and move the position with the new one (`v⁺ = v + h a(q, v)`, `q⁺ = q + h v⁺`), which
+//! is the leapfrog (Störmer-Verlet) scheme with the velocity stored half a step behind the
+//! position: after a step, MuJoCo's `qvel` is the velocity at `t − h/2`, not at `t`. Read as the
+//! velocity at `t` it is wrong by `h a/2` (first order), and a plant started from it follows
+//! another trajectory: over the cross-check's 1 s replay that alone drifts 1.005 mm from the rigid
+//! plant. So with those integrators the plant reports (and its rate loop uses) `qvel + h qacc/2`,
+//! the velocity at `t` to second order, and places a given state with `qvel = v − h a/2`. With
+//! `RK4`, whose `qvel` is the velocity at `t`, the correction is zero.
 
 use crate::frame::{flip, mj_quat_from_paper_rotation, paper_rotation_from_mj_quat};
 use crate::mjcf::model_xml;
 use crate::state::{ExternalForces, RigidPhysics, RigidState, StepReport};
-use crate::vehicle::{FlightController, RateLoopParams, VehicleParams};
+use crate::vehicle::{FlightController, Integrator, RateLoopParams, VehicleParams};
 use controller::Command;
 use controller::state::{StateReader, StateWriter};
 use mujoco_rs::prelude::*;
@@ -26,6 +36,11 @@ pub struct MujocoPlant {
     load_body: usize,
     tension_adr: usize,
     report: StepReport,
+    /// `h/2` [s] for the leapfrog-staggered integrators (`Euler`, `implicitfast`), 0 for `RK4`.
+    half_step: f64,
+    /// `h/2 · qacc` of the last evaluation [MuJoCo units]: `qvel + lead` is the velocity at the
+    /// state's time (module doc).
+    lead: Vec<f64>,
 }
 
 fn id(model: &MjModel, kind: MjtObjBase, name: &str) -> Result<usize, String> {
@@ -51,6 +66,11 @@ impl MujocoPlant {
         let quad_joint = id(&model, MjtObjBase::mjOBJ_JOINT, "quad_free")?;
         let load_joint = id(&model, MjtObjBase::mjOBJ_JOINT, "load_free")?;
         let sensor = id(&model, MjtObjBase::mjOBJ_SENSOR, "cable_tension")?;
+        let half_step = match params.mujoco.integrator {
+            Integrator::Rk4 => 0.0,
+            Integrator::Euler | Integrator::Implicitfast => 0.5 * timestep,
+        };
+        let nv = model.nv() as usize;
         let mut plant = MujocoPlant {
             quad_qpos: model.jnt_qposadr()[quad_joint] as usize,
             quad_qvel: model.jnt_dofadr()[quad_joint] as usize,
@@ -63,12 +83,15 @@ impl MujocoPlant {
             flight: FlightController::new(&params, &rate_loop),
             params,
             report: StepReport::default(),
+            half_step,
+            lead: vec![0.0; nv],
         };
         plant.set_state(initial);
         Ok(plant)
     }
 
-    /// Put the system in `s` (paper frame) and recompute derived quantities.
+    /// Put the system in `s` (paper frame) and recompute derived quantities. With a staggered
+    /// integrator the velocities stored are `v − h a/2`, `a` the acceleration in `s` (module doc).
     pub fn set_state(&mut self, s: &RigidState) {
         let (qq, ql) = (self.quad_qpos, self.load_qpos);
         let (vq, vl) = (self.quad_qvel, self.load_qvel);
@@ -89,6 +112,13 @@ impl MujocoPlant {
             .act_mut()
             .copy_from_slice(s.rotor_thrusts.as_slice());
         self.data.forward();
+        if self.half_step > 0.0 {
+            self.update_lead();
+            for (v, l) in self.data.qvel_mut().iter_mut().zip(&self.lead) {
+                *v -= l;
+            }
+            self.data.forward();
+        }
         self.report = StepReport {
             tension: self.data.sensordata()[self.tension_adr],
             slack: self.is_slack(),
@@ -96,21 +126,38 @@ impl MujocoPlant {
         };
     }
 
+    /// `lead = h/2 · qacc`, from the evaluation MuJoCo just made.
+    fn update_lead(&mut self) {
+        let h2 = self.half_step;
+        for (l, a) in self.lead.iter_mut().zip(self.data.qacc()) {
+            *l = h2 * a;
+        }
+    }
+
+    /// MuJoCo's velocity at the state's time: `qvel + lead` at `a..a+3` (module doc).
+    fn velocity(&self, a: usize) -> Vector3<f64> {
+        let (qvel, lead) = (self.data.qvel(), &self.lead);
+        Vector3::new(
+            qvel[a] + lead[a],
+            qvel[a + 1] + lead[a + 1],
+            qvel[a + 2] + lead[a + 2],
+        )
+    }
+
     /// The state in the paper's frame.
     pub fn state(&self) -> RigidState {
         let (qq, ql) = (self.quad_qpos, self.load_qpos);
         let (vq, vl) = (self.quad_qvel, self.load_qvel);
         let qpos = self.data.qpos();
-        let qvel = self.data.qvel();
         let v = |s: &[f64], a: usize| flip(&Vector3::new(s[a], s[a + 1], s[a + 2]));
         let act = self.data.act();
         RigidState {
             p_q: v(qpos, qq),
-            v_q: v(qvel, vq),
+            v_q: flip(&self.velocity(vq)),
             attitude: paper_rotation_from_mj_quat(&qpos[qq + 3..qq + 7]),
-            body_rates: v(qvel, vq + 3),
+            body_rates: flip(&self.velocity(vq + 3)),
             p_l: v(qpos, ql),
-            v_l: v(qvel, vl),
+            v_l: flip(&self.velocity(vl)),
             rotor_thrusts: Vector4::new(act[0], act[1], act[2], act[3]),
         }
     }
@@ -124,9 +171,7 @@ impl MujocoPlant {
     /// One physics step: the flight controller turns `(T, ω_Q)` into rotor commands, the
     /// external forces (paper frame, at the centres of mass) go to `xfrc_applied`, `mj_step`.
     pub fn step(&mut self, command: &Command, forces: &ExternalForces) -> StepReport {
-        let vq = self.quad_qvel;
-        let qvel = self.data.qvel();
-        let rates = flip(&Vector3::new(qvel[vq + 3], qvel[vq + 4], qvel[vq + 5]));
+        let rates = flip(&self.velocity(self.quad_qvel + 3));
         let rotors = self
             .flight
             .rotor_command(command.thrust, &command.body_rates, &rates);
@@ -139,6 +184,9 @@ impl MujocoPlant {
         x[bq] = [fq.x, fq.y, fq.z, 0.0, 0.0, 0.0];
         x[bl] = [fl.x, fl.y, fl.z, 0.0, 0.0, 0.0];
         self.data.step();
+        if self.half_step > 0.0 {
+            self.update_lead();
+        }
         self.report = StepReport {
             tension: self.data.sensordata()[self.tension_adr],
             slack: self.is_slack(),
@@ -167,13 +215,17 @@ impl MujocoPlant {
     }
 
     /// MuJoCo's whole integration state (`mjSTATE_INTEGRATION`: time, positions, velocities,
-    /// actuator states, warm start, controls, applied forces) and the last step's report, for
+    /// actuator states, warm start, controls, applied forces), the velocity lead (module doc) and
+    /// the last step's report, for
     /// FMU state copies.
     pub fn save_state(&self, w: &mut StateWriter) {
         let state = self.data.state(MjtState::mjSTATE_INTEGRATION as u32);
         w.u32(state.len() as u32);
         for x in state.iter() {
             w.f64(*x);
+        }
+        for l in &self.lead {
+            w.f64(*l);
         }
         w.f64(self.report.tension);
         w.u8(self.report.slack as u8);
@@ -196,6 +248,9 @@ impl MujocoPlant {
         let state = (0..n)
             .map(|_| r.f64())
             .collect::<Result<Vec<f64>, String>>()?;
+        let lead = (0..self.lead.len())
+            .map(|_| r.f64())
+            .collect::<Result<Vec<f64>, String>>()?;
         let report = StepReport {
             tension: r.f64()?,
             slack: r.u8()? != 0,
@@ -205,6 +260,7 @@ impl MujocoPlant {
             .set_state(&state, MjtState::mjSTATE_INTEGRATION as u32)
             .map_err(|e| format!("MuJoCo refused the state: {e}"))?;
         self.report = report;
+        self.lead = lead;
         Ok(())
     }
 

@@ -26,13 +26,15 @@ pub struct VehicleParams {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Integrator {
-    /// 4th-order Runge-Kutta: 4 evaluations of the dynamics a step. Default: the only one that
-    /// holds the cross-check's open-loop bound (1 mm; `euler` and `implicitfast` reach 1.005 mm).
-    #[default]
+    /// 4th-order Runge-Kutta: 4 evaluations of the dynamics a step, about 4 times Euler's cost.
     Rk4,
-    /// Semi-implicit Euler with implicit joint damping: one evaluation a step.
+    /// Semi-implicit Euler (with implicit joint damping; the model has none): one evaluation a
+    /// step. Default. Its velocities are staggered half a step, which the plant accounts for
+    /// (`plant.rs`); so read, it holds every cross-check bound, closer to the rigid plant than RK4.
+    #[default]
     Euler,
-    /// Implicit in velocity, with the actuator and passive derivatives: one evaluation a step.
+    /// Implicit in velocity, with the actuator and passive derivatives: one evaluation a step,
+    /// staggered like Euler. With no damping in the model it flies as Euler does.
     Implicitfast,
 }
 
@@ -48,9 +50,9 @@ impl controller::Choice for Integrator {
     }
     fn help(self) -> &'static str {
         match self {
-            Integrator::Rk4 => "4th-order Runge-Kutta (the default: holds every cross-check bound)",
-            Integrator::Euler => "semi-implicit Euler: about a quarter of RK4's cost",
-            Integrator::Implicitfast => "implicit in velocity: about a quarter of RK4's cost",
+            Integrator::Rk4 => "4th-order Runge-Kutta: about 4 times Euler's cost",
+            Integrator::Euler => "semi-implicit Euler (the default: holds every cross-check bound)",
+            Integrator::Implicitfast => "implicit in velocity: as Euler here (no damping)",
         }
     }
 }
@@ -71,7 +73,7 @@ impl Integrator {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct MujocoOptions {
-    /// Default `rk4`; `euler` and `implicitfast` cost about a quarter (see the README).
+    /// Default `euler`; `rk4` costs about 4 times as much (see the README).
     pub integrator: Integrator,
     /// Contact detection. The model has no contacts (every geom has contype = conaffinity = 0);
     /// off (the default) skips the collision pass.

@@ -153,3 +153,46 @@ fn free_joint_angular_velocity_is_body_frame() {
         "Ω from Ṙ: {measured:?}"
     );
 }
+
+/// The whole system pushed by forces in proportion to its masses, `d = m a`, with the rotors at
+/// hover: its centre of mass accelerates uniformly at `a` (the cable's forces are internal), so
+/// from any state the plant reports, `p(t₁ + τ) = p₁ + v₁ τ + a τ²/2` and `v = v₁ + a τ`. Every
+/// integrator here reproduces that to round-off, but only if the state it reports puts the
+/// velocity at the state's time: Euler and implicitfast store it half a step behind (`plant.rs`),
+/// and read raw it would put the positions `h a τ/2` (0.56 mm at 1 s) ahead. The reference starts
+/// one step after the push begins, since a staggered scheme cannot know of a jump in the force
+/// before it.
+#[test]
+fn uniform_acceleration_of_the_centre_of_mass_is_exact_with_every_integrator() {
+    use mujoco_plant::Integrator;
+    let a = Vector3::new(1.0, 0.5, -0.2);
+    for integrator in [Integrator::Rk4, Integrator::Euler, Integrator::Implicitfast] {
+        let mut v = VehicleParams::default();
+        v.mujoco.integrator = integrator;
+        let (m_q, m_l) = (v.model.m_q, v.model.m_l);
+        let centre = |s: &RigidState| {
+            (
+                (s.p_q * m_q + s.p_l * m_l) / (m_q + m_l),
+                (s.v_q * m_q + s.v_l * m_l) / (m_q + m_l),
+            )
+        };
+        let mut p = plant(&v);
+        let forces = ExternalForces {
+            load: a * m_l,
+            quad: a * m_q,
+        };
+        p.step(&hover_cmd(&v), &forces);
+        let (p1, v1) = centre(&p.state());
+        for _ in 0..1000 {
+            p.step(&hover_cmd(&v), &forces);
+        }
+        let tau = 1000.0 * DT;
+        let (p2, v2) = centre(&p.state());
+        let position = (p2 - p1 - v1 * tau - a * tau * tau / 2.0).norm();
+        let velocity = (v2 - v1 - a * tau).norm();
+        assert!(
+            position < 1e-9 && velocity < 1e-9,
+            "{integrator:?}: centre of mass {position} m and {velocity} m/s off"
+        );
+    }
+}

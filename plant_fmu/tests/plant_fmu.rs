@@ -197,12 +197,12 @@ fn mujoco_plant_fmu_flies_the_same_trajectory_as_qsls_run() {
 }
 
 #[test]
-fn mujoco_plant_fmu_with_the_euler_integrator_flies_the_same_trajectory_as_qsls_run() {
+fn mujoco_plant_fmu_with_the_rk4_integrator_flies_the_same_trajectory_as_qsls_run() {
     assert!(
         compare_with(
             PlantKind::Mujoco,
             10.0,
-            &["plant.mujoco.integrator=\"euler\""]
+            &["plant.mujoco.integrator=\"rk4\""]
         ) < 1e-9
     );
 }
