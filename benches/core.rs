@@ -84,33 +84,46 @@ fn whole_run(c: &mut Criterion) {
 
 criterion_group!(benches, controller_update, plant_step, whole_run);
 
+/// The MuJoCo plant with its default integrator (Euler) and with RK4 (`_rk4`), back to back.
 fn mujoco(c: &mut Criterion) {
-    use mujoco_plant::{MujocoPlant, RateLoopParams, VehicleParams};
+    use mujoco_plant::{Integrator, MujocoPlant, RateLoopParams, VehicleParams};
     let s = qsls::scenario::load("hover", &[]).unwrap();
-    let v = VehicleParams::default();
-    let cmd = controller::Command {
-        thrust: 4.0 * v.hover_rotor_thrust(),
-        body_rates: Vector3::zeros(),
-    };
     let zero = ExternalForces::default();
-    // the same hover state for both: what the plant adds is the rate loop, mixer, forces, readout
-    let mut plant =
-        MujocoPlant::new(v, RateLoopParams::default(), 1e-3, &s.rigid_initial_state()).unwrap();
-    c.bench_function("mujoco_plant_step", |b| {
-        b.iter(|| plant.step(black_box(&cmd), &zero))
-    });
-    let mut bare =
-        MujocoPlant::new(v, RateLoopParams::default(), 1e-3, &s.rigid_initial_state()).unwrap();
-    bare.data_mut().ctrl_mut().fill(v.hover_rotor_thrust());
-    c.bench_function("mujoco_bare_mj_step", |b| b.iter(|| bare.data_mut().step()));
-    let run =
-        qsls::scenario::load("sim-lissajous", &["plant.kind=\"mujoco\"".to_string()]).unwrap();
-    let mut g = c.benchmark_group("whole_run");
-    g.sample_size(10).measurement_time(Duration::from_secs(20));
-    g.bench_function("sim_lissajous_60s_mujoco_1khz", |b| {
-        b.iter(|| black_box(run.run().unwrap().summary.mean_load_error_m))
-    });
-    g.finish();
+    for (suffix, integrator) in [("", Integrator::Euler), ("_rk4", Integrator::Rk4)] {
+        let mut v = VehicleParams::default();
+        v.mujoco.integrator = integrator;
+        let cmd = controller::Command {
+            thrust: 4.0 * v.hover_rotor_thrust(),
+            body_rates: Vector3::zeros(),
+        };
+        // the same hover state for both: what the plant adds is the rate loop, mixer, forces,
+        // readout
+        let mut plant =
+            MujocoPlant::new(v, RateLoopParams::default(), 1e-3, &s.rigid_initial_state()).unwrap();
+        c.bench_function(&format!("mujoco_plant_step{suffix}"), |b| {
+            b.iter(|| plant.step(black_box(&cmd), &zero))
+        });
+        let mut bare =
+            MujocoPlant::new(v, RateLoopParams::default(), 1e-3, &s.rigid_initial_state()).unwrap();
+        bare.data_mut().ctrl_mut().fill(v.hover_rotor_thrust());
+        c.bench_function(&format!("mujoco_bare_mj_step{suffix}"), |b| {
+            b.iter(|| bare.data_mut().step())
+        });
+        let run = qsls::scenario::load(
+            "sim-lissajous",
+            &[
+                "plant.kind=\"mujoco\"".to_string(),
+                format!("plant.mujoco.integrator=\"{integrator}\""),
+            ],
+        )
+        .unwrap();
+        let mut g = c.benchmark_group("whole_run");
+        g.sample_size(10).measurement_time(Duration::from_secs(20));
+        g.bench_function(&format!("sim_lissajous_60s_mujoco_1khz{suffix}"), |b| {
+            b.iter(|| black_box(run.run().unwrap().summary.mean_load_error_m))
+        });
+        g.finish();
+    }
 }
 
 criterion_group!(mujoco_benches, mujoco);

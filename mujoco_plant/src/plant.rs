@@ -11,6 +11,16 @@
 //! plant. So with those integrators the plant reports (and its rate loop uses) `qvel + h qacc/2`,
 //! the velocity at `t` to second order, and places a given state with `qvel = v − h a/2`. With
 //! `RK4`, whose `qvel` is the velocity at `t`, the correction is zero.
+//!
+//! External forces under those integrators. A force `F_k` held over the step `[t_k, t_k + h)`
+//! moves a body by `h² F_k/2m` in that step, but a staggered step applies all of `h F_k/m` to
+//! the velocity that then moves the position a whole step: the body lands `h² F_k/2m` ahead, and
+//! the displacement of a force that jumps (a strike) comes half a step early, a lasting offset of
+//! `h Δv/2` (exp-strikes: 1.1 % off the rigid plant's mean error). Applied half in the step it
+//! starts and half in the next, MuJoCo gets `(F_{k−1} + F_k)/2` in step `k`, the staggered form of
+//! the held force (velocity Verlet's two half kicks), and positions follow the held force
+//! exactly. The velocity read after a step in which the force jumped is then off by
+//! `h (F_k − F_{k−1})/4m` for that step only.
 
 use crate::frame::{flip, mj_quat_from_paper_rotation, paper_rotation_from_mj_quat};
 use crate::mjcf::model_xml;
@@ -41,6 +51,9 @@ pub struct MujocoPlant {
     /// `h/2 · qacc` of the last evaluation [MuJoCo units]: `qvel + lead` is the velocity at the
     /// state's time (module doc).
     lead: Vec<f64>,
+    /// The external forces `[quadrotor, load]` held over the previous step (MuJoCo frame) [N],
+    /// for the staggered integrators' half kicks (module doc).
+    previous_forces: [Vector3<f64>; 2],
 }
 
 fn id(model: &MjModel, kind: MjtObjBase, name: &str) -> Result<usize, String> {
@@ -85,14 +98,18 @@ impl MujocoPlant {
             report: StepReport::default(),
             half_step,
             lead: vec![0.0; nv],
+            previous_forces: [Vector3::zeros(); 2],
         };
         plant.set_state(initial);
         Ok(plant)
     }
 
-    /// Put the system in `s` (paper frame) and recompute derived quantities. With a staggered
-    /// integrator the velocities stored are `v − h a/2`, `a` the acceleration in `s` (module doc).
+    /// Put the system in `s` (paper frame), with no external force yet, and recompute derived
+    /// quantities. With a staggered integrator the velocities stored are `v − h a/2`, `a` the
+    /// acceleration in `s` (module doc).
     pub fn set_state(&mut self, s: &RigidState) {
+        self.previous_forces = [Vector3::zeros(); 2];
+        self.data.xfrc_applied_mut().fill([0.0; 6]);
         let (qq, ql) = (self.quad_qpos, self.load_qpos);
         let (vq, vl) = (self.quad_qvel, self.load_qvel);
         let qpos = self.data.qpos_mut();
@@ -169,7 +186,9 @@ impl MujocoPlant {
     }
 
     /// One physics step: the flight controller turns `(T, ω_Q)` into rotor commands, the
-    /// external forces (paper frame, at the centres of mass) go to `xfrc_applied`, `mj_step`.
+    /// external forces (paper frame, at the centres of mass) go to `xfrc_applied` (with a
+    /// staggered integrator, half this step's and half the previous one's: module doc),
+    /// `mj_step`.
     pub fn step(&mut self, command: &Command, forces: &ExternalForces) -> StepReport {
         let rates = flip(&self.velocity(self.quad_qvel + 3));
         let rotors = self
@@ -178,7 +197,13 @@ impl MujocoPlant {
         self.data
             .ctrl_mut()
             .copy_from_slice(rotors.thrusts.as_slice());
-        let (fq, fl) = (flip(&forces.quad), flip(&forces.load));
+        let (mut fq, mut fl) = (flip(&forces.quad), flip(&forces.load));
+        if self.half_step > 0.0 {
+            let [pq, pl] = self.previous_forces;
+            self.previous_forces = [fq, fl];
+            fq = (fq + pq) * 0.5;
+            fl = (fl + pl) * 0.5;
+        }
         let (bq, bl) = (self.quad_body, self.load_body);
         let x = self.data.xfrc_applied_mut();
         x[bq] = [fq.x, fq.y, fq.z, 0.0, 0.0, 0.0];
@@ -215,17 +240,20 @@ impl MujocoPlant {
     }
 
     /// MuJoCo's whole integration state (`mjSTATE_INTEGRATION`: time, positions, velocities,
-    /// actuator states, warm start, controls, applied forces), the velocity lead (module doc) and
-    /// the last step's report, for
-    /// FMU state copies.
+    /// actuator states, warm start, controls, applied forces), the velocity lead and the previous
+    /// step's external forces (module doc), and the last step's report, for FMU state copies.
     pub fn save_state(&self, w: &mut StateWriter) {
         let state = self.data.state(MjtState::mjSTATE_INTEGRATION as u32);
         w.u32(state.len() as u32);
         for x in state.iter() {
             w.f64(*x);
         }
-        for l in &self.lead {
-            w.f64(*l);
+        for x in self
+            .lead
+            .iter()
+            .chain(self.previous_forces.iter().flatten())
+        {
+            w.f64(*x);
         }
         w.f64(self.report.tension);
         w.u8(self.report.slack as u8);
@@ -251,6 +279,10 @@ impl MujocoPlant {
         let lead = (0..self.lead.len())
             .map(|_| r.f64())
             .collect::<Result<Vec<f64>, String>>()?;
+        let mut previous_forces = [Vector3::zeros(); 2];
+        for x in previous_forces.iter_mut().flatten() {
+            *x = r.f64()?;
+        }
         let report = StepReport {
             tension: r.f64()?,
             slack: r.u8()? != 0,
@@ -261,6 +293,7 @@ impl MujocoPlant {
             .map_err(|e| format!("MuJoCo refused the state: {e}"))?;
         self.report = report;
         self.lead = lead;
+        self.previous_forces = previous_forces;
         Ok(())
     }
 

@@ -160,8 +160,8 @@ fn free_joint_angular_velocity_is_body_frame() {
 /// integrator here reproduces that to round-off, but only if the state it reports puts the
 /// velocity at the state's time: Euler and implicitfast store it half a step behind (`plant.rs`),
 /// and read raw it would put the positions `h a τ/2` (0.56 mm at 1 s) ahead. The reference starts
-/// one step after the push begins, since a staggered scheme cannot know of a jump in the force
-/// before it.
+/// two steps after the push begins: in the step where a force jumps, a staggered integrator's
+/// velocity reading is off by `h Δa/4` (`plant.rs`).
 #[test]
 fn uniform_acceleration_of_the_centre_of_mass_is_exact_with_every_integrator() {
     use mujoco_plant::Integrator;
@@ -182,6 +182,7 @@ fn uniform_acceleration_of_the_centre_of_mass_is_exact_with_every_integrator() {
             quad: a * m_q,
         };
         p.step(&hover_cmd(&v), &forces);
+        p.step(&hover_cmd(&v), &forces);
         let (p1, v1) = centre(&p.state());
         for _ in 0..1000 {
             p.step(&hover_cmd(&v), &forces);
@@ -190,6 +191,46 @@ fn uniform_acceleration_of_the_centre_of_mass_is_exact_with_every_integrator() {
         let (p2, v2) = centre(&p.state());
         let position = (p2 - p1 - v1 * tau - a * tau * tau / 2.0).norm();
         let velocity = (v2 - v1 - a * tau).norm();
+        assert!(
+            position < 1e-9 && velocity < 1e-9,
+            "{integrator:?}: centre of mass {position} m and {velocity} m/s off"
+        );
+    }
+}
+
+/// An impulse `J` on the load, as the force `J/h` held over one step: the centre of mass then
+/// moves at `J/M` and has moved `h J/2M` during the step, so `p(τ) = p₀ + (J/M)(τ − h/2)`. A
+/// staggered integrator given the whole force in that one step would put it `h J/2M` ahead for
+/// good (`plant.rs` splits a held force over two steps instead).
+#[test]
+fn an_impulse_moves_the_centre_of_mass_as_a_held_force_does_with_every_integrator() {
+    use mujoco_plant::Integrator;
+    let impulse = Vector3::new(0.05, -0.02, 0.01);
+    for integrator in [Integrator::Rk4, Integrator::Euler, Integrator::Implicitfast] {
+        let mut v = VehicleParams::default();
+        v.mujoco.integrator = integrator;
+        let (m_q, m_l) = (v.model.m_q, v.model.m_l);
+        let total = m_q + m_l;
+        let centre = |s: &RigidState| {
+            (
+                (s.p_q * m_q + s.p_l * m_l) / total,
+                (s.v_q * m_q + s.v_l * m_l) / total,
+            )
+        };
+        let mut p = plant(&v);
+        let (p0, _) = centre(&p.state());
+        let strike = ExternalForces {
+            load: impulse / DT,
+            quad: Vector3::zeros(),
+        };
+        p.step(&hover_cmd(&v), &strike);
+        for _ in 0..1000 {
+            p.step(&hover_cmd(&v), &ExternalForces::default());
+        }
+        let tau = 1001.0 * DT;
+        let (p1, v1) = centre(&p.state());
+        let position = (p1 - p0 - impulse / total * (tau - DT / 2.0)).norm();
+        let velocity = (v1 - impulse / total).norm();
         assert!(
             position < 1e-9 && velocity < 1e-9,
             "{integrator:?}: centre of mass {position} m and {velocity} m/s off"
