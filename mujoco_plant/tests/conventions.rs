@@ -154,6 +154,16 @@ fn free_joint_angular_velocity_is_body_frame() {
     );
 }
 
+/// Position [m] and velocity [m/s] of the centre of mass of quadrotor and load.
+fn centre_of_mass(v: &VehicleParams, s: &RigidState) -> (Vector3<f64>, Vector3<f64>) {
+    let (m_q, m_l) = (v.model.m_q, v.model.m_l);
+    let total = m_q + m_l;
+    (
+        (s.p_q * m_q + s.p_l * m_l) / total,
+        (s.v_q * m_q + s.v_l * m_l) / total,
+    )
+}
+
 /// The whole system pushed by forces in proportion to its masses, `d = m a`, with the rotors at
 /// hover: its centre of mass accelerates uniformly at `a` (the cable's forces are internal), so
 /// from any state the plant reports, `p(t₁ + τ) = p₁ + v₁ τ + a τ²/2` and `v = v₁ + a τ`. Every
@@ -170,12 +180,7 @@ fn uniform_acceleration_of_the_centre_of_mass_is_exact_with_every_integrator() {
         let mut v = VehicleParams::default();
         v.mujoco.integrator = integrator;
         let (m_q, m_l) = (v.model.m_q, v.model.m_l);
-        let centre = |s: &RigidState| {
-            (
-                (s.p_q * m_q + s.p_l * m_l) / (m_q + m_l),
-                (s.v_q * m_q + s.v_l * m_l) / (m_q + m_l),
-            )
-        };
+        let centre = |s: &RigidState| centre_of_mass(&v, s);
         let mut p = plant(&v);
         let forces = ExternalForces {
             load: a * m_l,
@@ -209,14 +214,8 @@ fn an_impulse_moves_the_centre_of_mass_as_a_held_force_does_with_every_integrato
     for integrator in [Integrator::Rk4, Integrator::Euler, Integrator::Implicitfast] {
         let mut v = VehicleParams::default();
         v.mujoco.integrator = integrator;
-        let (m_q, m_l) = (v.model.m_q, v.model.m_l);
-        let total = m_q + m_l;
-        let centre = |s: &RigidState| {
-            (
-                (s.p_q * m_q + s.p_l * m_l) / total,
-                (s.v_q * m_q + s.v_l * m_l) / total,
-            )
-        };
+        let total = v.model.m_q + v.model.m_l;
+        let centre = |s: &RigidState| centre_of_mass(&v, s);
         let mut p = plant(&v);
         let (p0, _) = centre(&p.state());
         let strike = ExternalForces {

@@ -47,8 +47,9 @@ pub enum AnyPlant {
     Mujoco(mujoco_plant::MujocoPlant),
 }
 
-/// Format of [`AnyPlant::save_state`].
-const STATE_VERSION: u32 = 1;
+/// Format of [`AnyPlant::save_state`]. 2: the MuJoCo plant's state also holds its velocity lead
+/// and the previous step's external forces.
+const STATE_VERSION: u32 = 2;
 
 impl AnyPlant {
     /// The plant `cfg.kind` with the true parameters of `cfg`, stepping by `dt` [s], at the
