@@ -245,18 +245,18 @@ fn sweep(
 ) -> Outcome {
     let dir = out.unwrap_or_else(|| PathBuf::from("out").join(format!("sweep-{which}")));
     let overrides = fly.overrides();
+    let spec = qsls::sweep::SweepSpec {
+        scenario: which,
+        runs,
+        varies,
+        sets,
+        overrides: &overrides,
+        seed,
+    };
     if let Some(shard) = shard {
-        let (identity, timing, runs) = qsls::sweep::run_runs(
-            which,
-            runs,
-            varies,
-            sets,
-            &overrides,
-            seed,
-            Some(shard),
-            true,
-        )
-        .map_err(Failure::BadInput)?;
+        let (identity, timing, runs) = spec
+            .run_runs(Some(shard), true)
+            .map_err(Failure::BadInput)?;
         let n = runs.len();
         let path = qsls::sweep::write_shard(
             &dir,
@@ -276,8 +276,7 @@ fn sweep(
         ))?;
         return Ok(ExitCode::SUCCESS);
     }
-    let s = qsls::sweep::sweep(which, runs, varies, sets, &overrides, seed, true)
-        .map_err(Failure::BadInput)?;
+    let s = spec.sweep(true).map_err(Failure::BadInput)?;
     qsls::sweep::write(&dir, &s)
         .map_err(|e| Failure::Other(format!("cannot write {}: {e}", dir.display())))?;
     say(&qsls::sweep::summary_table(&s))?;

@@ -53,12 +53,21 @@ pub struct SweepRun {
     pub seed: u64,
     /// The drawn values, in the order of the `--vary` keys.
     pub values: Vec<f64>,
+    /// NaN for a run that stopped before its window (JSON `null`).
+    #[serde(deserialize_with = "nan_if_null")]
     pub mean_load_error_m: f64,
+    #[serde(deserialize_with = "nan_if_null")]
     pub min_tension_n: f64,
     pub diverged: bool,
     /// Diverged; or, on the analytic (always taut) plant, the cable would have had to push
     /// (tension ≤ 0). The rigid plants model a slack cable, so slack alone is no failure there.
     pub failed: bool,
+}
+
+/// A float that JSON holds as `null` when it is not finite (serde_json writes NaN and ±∞ so),
+/// read back as NaN: a shard with a diverged run must merge.
+fn nan_if_null<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
 }
 
 /// Statistics over the runs that did not fail (deterministic: the same for a sweep run at once
@@ -213,119 +222,113 @@ pub fn stats(runs: &[SweepRun]) -> SweepStats {
     }
 }
 
-/// Run the sweep's runs (all of them, or the shard's), in parallel (`sets` apply to every run
-/// before the drawn values). An error for a bad scenario, key or value, or `runs = 0`.
-#[allow(clippy::too_many_arguments)]
-pub fn run_runs(
-    name: &str,
-    runs: usize,
-    varies: &[Vary],
-    sets: &[String],
-    overrides: &Overrides,
-    base_seed: u64,
-    shard: Option<Shard>,
-    progress: bool,
-) -> Result<(SweepIdentity, SweepTiming, Vec<SweepRun>), String> {
-    if runs == 0 {
-        return Err("--runs must be at least 1".into());
+/// What a sweep is: its scenario (a built-in name or a JSON file), how many runs, the ranges each
+/// run draws from, the `--set`s and overrides applied to every run before the drawn values, and
+/// the sweep's seed. Run `i` follows from this and `i` alone.
+#[derive(Clone, Copy, Debug)]
+pub struct SweepSpec<'a> {
+    pub scenario: &'a str,
+    pub runs: usize,
+    pub varies: &'a [Vary],
+    pub sets: &'a [String],
+    pub overrides: &'a Overrides,
+    pub seed: u64,
+}
+
+impl SweepSpec<'_> {
+    /// Run the sweep's runs (all of them, or the shard's), in parallel. An error for a bad
+    /// scenario, key or value, or `runs = 0`.
+    pub fn run_runs(
+        &self,
+        shard: Option<Shard>,
+        progress: bool,
+    ) -> Result<(SweepIdentity, SweepTiming, Vec<SweepRun>), String> {
+        if self.runs == 0 {
+            return Err("--runs must be at least 1".into());
+        }
+        let base = scenario::load_with(self.scenario, self.sets, self.overrides)?;
+        let identity = SweepIdentity {
+            scenario: self.scenario.to_string(),
+            controller: base.controller.kind.name().to_string(),
+            plant: base.plant.kind.name().to_string(),
+            seed: self.seed,
+            runs: self.runs,
+            varies: self.varies.to_vec(),
+            sets: self.sets.to_vec(),
+        };
+        let indices: Vec<usize> = (0..self.runs)
+            .filter(|i| shard.is_none_or(|s| i % s.count == s.index))
+            .collect();
+        let start = std::time::Instant::now();
+        let bar = if progress {
+            ProgressBar::new(indices.len() as u64)
+        } else {
+            ProgressBar::hidden()
+        };
+        bar.set_style(
+            ProgressStyle::with_template("{bar:40} {pos}/{len} runs [{elapsed} < {eta}]")
+                .map_err(|e| e.to_string())?,
+        );
+        let results: Vec<Result<SweepRun, String>> = indices
+            .into_par_iter()
+            .map(|i| {
+                let r = self.one_run(i);
+                bar.inc(1);
+                r
+            })
+            .collect();
+        bar.finish_and_clear();
+        let out: Vec<SweepRun> = results.into_iter().collect::<Result<_, _>>()?;
+        let wall = start.elapsed().as_secs_f64();
+        let timing = SweepTiming {
+            wall_time_s: wall,
+            runs_per_second: out.len() as f64 / wall,
+        };
+        Ok((identity, timing, out))
     }
-    let base = scenario::load_with(name, sets, overrides)?;
-    let identity = SweepIdentity {
-        scenario: name.to_string(),
-        controller: base.controller.kind.name().to_string(),
-        plant: base.plant.kind.name().to_string(),
-        seed: base_seed,
-        runs,
-        varies: varies.to_vec(),
-        sets: sets.to_vec(),
-    };
-    let indices: Vec<usize> = (0..runs)
-        .filter(|i| shard.is_none_or(|s| i % s.count == s.index))
-        .collect();
-    let start = std::time::Instant::now();
-    let bar = if progress {
-        ProgressBar::new(indices.len() as u64)
-    } else {
-        ProgressBar::hidden()
-    };
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} runs [{elapsed} < {eta}]")
-            .map_err(|e| e.to_string())?,
-    );
-    let results: Vec<Result<SweepRun, String>> = indices
-        .into_par_iter()
-        .map(|i| {
-            let r = one_run(name, i, varies, sets, overrides, base_seed);
-            bar.inc(1);
-            r
+
+    /// Run `i` of the sweep: its seeds and drawn values follow from the sweep's seed and `i`
+    /// alone.
+    fn one_run(&self, i: usize) -> Result<SweepRun, String> {
+        let seed = self.seed.wrapping_mul(1_000_003).wrapping_add(i as u64);
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let values: Vec<f64> = self
+            .varies
+            .iter()
+            .map(|v| v.lo + (v.hi - v.lo) * rng.random::<f64>())
+            .collect();
+        let mut run_sets = self.sets.to_vec();
+        run_sets.push(format!("disturbance.seed={seed}"));
+        run_sets.push(format!("sensing.seed={}", seed ^ 0x5eed));
+        for (v, x) in self.varies.iter().zip(&values) {
+            run_sets.push(format!("{}={x}", v.key));
+        }
+        let s = scenario::load_with(self.scenario, &run_sets, self.overrides)?;
+        let out = s.run()?;
+        let m = &out.summary;
+        let taut_model = s.plant.kind == scenario::PlantKind::Analytic;
+        let failed = m.diverged || (taut_model && !(m.min_tension_whole_run_n > 0.0));
+        Ok(SweepRun {
+            index: i,
+            seed,
+            values,
+            mean_load_error_m: m.mean_load_error_m,
+            min_tension_n: m.min_tension_whole_run_n,
+            diverged: m.diverged,
+            failed,
         })
-        .collect();
-    bar.finish_and_clear();
-    let out: Vec<SweepRun> = results.into_iter().collect::<Result<_, _>>()?;
-    let wall = start.elapsed().as_secs_f64();
-    let timing = SweepTiming {
-        wall_time_s: wall,
-        runs_per_second: out.len() as f64 / wall,
-    };
-    Ok((identity, timing, out))
-}
-
-/// Run `i` of a sweep: its seeds and drawn values follow from the sweep's seed and `i` alone.
-fn one_run(
-    name: &str,
-    i: usize,
-    varies: &[Vary],
-    sets: &[String],
-    overrides: &Overrides,
-    base_seed: u64,
-) -> Result<SweepRun, String> {
-    let seed = base_seed.wrapping_mul(1_000_003).wrapping_add(i as u64);
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let values: Vec<f64> = varies
-        .iter()
-        .map(|v| v.lo + (v.hi - v.lo) * rng.random::<f64>())
-        .collect();
-    let mut run_sets = sets.to_vec();
-    run_sets.push(format!("disturbance.seed={seed}"));
-    run_sets.push(format!("sensing.seed={}", seed ^ 0x5eed));
-    for (v, x) in varies.iter().zip(&values) {
-        run_sets.push(format!("{}={x}", v.key));
     }
-    let s = scenario::load_with(name, &run_sets, overrides)?;
-    let out = s.run()?;
-    let m = &out.summary;
-    let taut_model = s.plant.kind == scenario::PlantKind::Analytic;
-    let failed = m.diverged || (taut_model && !(m.min_tension_whole_run_n > 0.0));
-    Ok(SweepRun {
-        index: i,
-        seed,
-        values,
-        mean_load_error_m: m.mean_load_error_m,
-        min_tension_n: m.min_tension_whole_run_n,
-        diverged: m.diverged,
-        failed,
-    })
-}
 
-/// Run the whole sweep.
-pub fn sweep(
-    name: &str,
-    runs: usize,
-    varies: &[Vary],
-    sets: &[String],
-    overrides: &Overrides,
-    base_seed: u64,
-    progress: bool,
-) -> Result<Sweep, String> {
-    let (identity, timing, runs) = run_runs(
-        name, runs, varies, sets, overrides, base_seed, None, progress,
-    )?;
-    Ok(Sweep {
-        identity,
-        stats: stats(&runs),
-        timing,
-        runs,
-    })
+    /// Run the whole sweep.
+    pub fn sweep(&self, progress: bool) -> Result<Sweep, String> {
+        let (identity, timing, runs) = self.run_runs(None, progress)?;
+        Ok(Sweep {
+            identity,
+            stats: stats(&runs),
+            timing,
+            runs,
+        })
+    }
 }
 
 /// Write one shard's `sweep-shard-K-of-N.json` into `dir`; returns its path.

@@ -1,22 +1,22 @@
 //! `qsls sweep`: seeded, reproducible, parameters drawn in their ranges, failures counted.
 
 use qsls::scenario::Overrides;
-use qsls::sweep::{Vary, sweep};
+use qsls::sweep::{SweepSpec, Vary};
 
 #[test]
 fn sweep_is_reproducible_draws_in_range_and_counts_failures() {
     let vary: Vec<Vary> = vec!["plant.model.m_l=0.04..0.06".parse().unwrap()];
     let sets = vec!["duration_s=10".to_string(), "window_s=[5,10]".to_string()];
     let run = || {
-        sweep(
-            "sim-lissajous",
-            6,
-            &vary,
-            &sets,
-            &Overrides::default(),
-            3,
-            false,
-        )
+        SweepSpec {
+            scenario: "sim-lissajous",
+            runs: 6,
+            varies: &vary,
+            sets: &sets,
+            overrides: &Overrides::default(),
+            seed: 3,
+        }
+        .sweep(false)
         .unwrap()
     };
     let (a, b) = (run(), run());
@@ -33,26 +33,26 @@ fn sweep_is_reproducible_draws_in_range_and_counts_failures() {
     assert!(a.stats.median_mean_load_error_m <= a.stats.p95_mean_load_error_m);
     assert!(a.stats.p95_mean_load_error_m <= a.stats.max_mean_load_error_m);
     // the paper's printed derivatives diverge: every run fails, and says which seed
-    let c = sweep(
-        "sim-lissajous",
-        2,
-        &[],
-        &[
+    let c = SweepSpec {
+        scenario: "sim-lissajous",
+        runs: 2,
+        varies: &[],
+        sets: &[
             "controller.kind=\"ude-paper\"".into(),
             "duration_s=10".into(),
             "window_s=[5,10]".into(),
         ],
-        &Overrides::default(),
-        3,
-        false,
-    )
+        overrides: &Overrides::default(),
+        seed: 3,
+    }
+    .sweep(false)
     .unwrap();
     assert_eq!(c.stats.failures, 2);
     assert_eq!(c.stats.failed_seeds.len(), 2);
     assert!("m_l=0.1..0.05".parse::<Vary>().is_err() && "m_l".parse::<Vary>().is_err());
 }
 
-use qsls::sweep::{Shard, SweepShard, merge, run_runs, write_shard};
+use qsls::sweep::{Shard, SweepShard, merge, write_shard};
 
 fn small() -> (Vec<Vary>, Vec<String>) {
     (
@@ -64,17 +64,22 @@ fn small() -> (Vec<Vary>, Vec<String>) {
 /// Run shard `k` of `n` of the small sweep into `dir` (seed `seed`).
 fn shard(dir: &std::path::Path, k: usize, n: usize, seed: u64) {
     let (vary, sets) = small();
-    let (sweep, timing, runs) = run_runs(
-        "sim-lissajous",
-        10,
-        &vary,
-        &sets,
-        &Overrides::default(),
+    shard_of(dir, &vary, &sets, k, n, seed);
+}
+
+/// Run shard `k` of `n` of a 10-run `sim-lissajous` sweep into `dir`.
+fn shard_of(dir: &std::path::Path, vary: &[Vary], sets: &[String], k: usize, n: usize, seed: u64) {
+    let spec = SweepSpec {
+        scenario: "sim-lissajous",
+        runs: 10,
+        varies: vary,
+        sets,
+        overrides: &Overrides::default(),
         seed,
-        Some(Shard::new(k, n).unwrap()),
-        false,
-    )
-    .unwrap();
+    };
+    let (sweep, timing, runs) = spec
+        .run_runs(Some(Shard::new(k, n).unwrap()), false)
+        .unwrap();
     write_shard(
         dir,
         &SweepShard {
@@ -97,15 +102,15 @@ fn tmp(tag: &str) -> std::path::PathBuf {
 #[test]
 fn a_sweep_sharded_four_ways_and_merged_equals_the_unsharded_sweep() {
     let (vary, sets) = small();
-    let whole = sweep(
-        "sim-lissajous",
-        10,
-        &vary,
-        &sets,
-        &Overrides::default(),
-        5,
-        false,
-    )
+    let whole = SweepSpec {
+        scenario: "sim-lissajous",
+        runs: 10,
+        varies: &vary,
+        sets: &sets,
+        overrides: &Overrides::default(),
+        seed: 5,
+    }
+    .sweep(false)
     .unwrap();
     let dir = tmp("merge");
     for k in 0..4 {
@@ -125,6 +130,41 @@ fn a_sweep_sharded_four_ways_and_merged_equals_the_unsharded_sweep() {
         json(&whole),
         "sweep.json equal but for the timing"
     );
+}
+
+/// Runs that diverge before their window have no mean error (NaN, `null` in JSON); shards that
+/// hold them must merge all the same, into the unsharded sweep's `sweep.json`.
+#[test]
+fn shards_of_diverged_runs_merge_into_the_unsharded_sweep() {
+    let vary: Vec<Vary> = vec!["plant.model.m_l=0.04..0.06".parse().unwrap()];
+    let sets: Vec<String> = vec![
+        "controller.kind=\"ude-paper\"".into(),
+        "duration_s=5".into(),
+        "window_s=[4,5]".into(),
+    ];
+    let whole = SweepSpec {
+        scenario: "sim-lissajous",
+        runs: 10,
+        varies: &vary,
+        sets: &sets,
+        overrides: &Overrides::default(),
+        seed: 7,
+    }
+    .sweep(false)
+    .unwrap();
+    assert_eq!(whole.stats.failures, 10);
+    assert!(whole.runs.iter().any(|r| r.mean_load_error_m.is_nan()));
+    let dir = tmp("diverged");
+    for k in 0..3 {
+        shard_of(&dir, &vary, &sets, k, 3, 7);
+    }
+    let merged = merge(&[dir]).unwrap();
+    let json = |s: &qsls::sweep::Sweep| {
+        let mut v = serde_json::to_value(s).unwrap();
+        v.as_object_mut().unwrap().remove("timing");
+        v
+    };
+    assert_eq!(json(&merged), json(&whole));
 }
 
 #[test]
@@ -167,15 +207,15 @@ fn merge_refuses_mismatched_missing_and_duplicate_shards_naming_them() {
 #[test]
 fn zero_runs_is_an_error_and_a_bad_shard_is_refused() {
     let (vary, sets) = small();
-    let e = sweep(
-        "sim-lissajous",
-        0,
-        &vary,
-        &sets,
-        &Overrides::default(),
-        1,
-        false,
-    )
+    let e = SweepSpec {
+        scenario: "sim-lissajous",
+        runs: 0,
+        varies: &vary,
+        sets: &sets,
+        overrides: &Overrides::default(),
+        seed: 1,
+    }
+    .sweep(false)
     .unwrap_err();
     assert!(e.contains("--runs must be at least 1"), "{e}");
     for bad in ["4/4", "1", "a/b", "0/0"] {
