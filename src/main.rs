@@ -3,7 +3,6 @@
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use clap::{Parser, Subcommand};
 use controller::{Choice, LawKind};
-use qsls::runner::Summary;
 use qsls::scenario::{self, Overrides, PlantKind};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -301,9 +300,17 @@ fn sweep_merge(dirs: &[PathBuf], out: Option<PathBuf>) -> Outcome {
     Ok(ExitCode::SUCCESS)
 }
 
+/// What `qsls plot` reads of a run's `summary.json` (the rest, such as the `null` error of a
+/// run that diverged before its window, it leaves alone).
+#[derive(serde::Deserialize)]
+struct PlotLabels {
+    scenario: String,
+    window_s: [f64; 2],
+}
+
 fn plot(dir: &Path) -> Outcome {
     // summary.json is optional: without it the whole run is the window
-    let summary: Option<Summary> = match std::fs::read_to_string(dir.join("summary.json")) {
+    let summary: Option<PlotLabels> = match std::fs::read_to_string(dir.join("summary.json")) {
         Err(_) => None,
         Ok(text) => Some(serde_json::from_str(&text).map_err(|e| {
             Failure::BadInput(format!("{}: {e}", dir.join("summary.json").display()))

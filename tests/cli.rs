@@ -125,6 +125,36 @@ fn plot_replots_a_saved_run() {
     assert_eq!(out.status.code(), Some(2));
 }
 
+/// A run that diverges before its window has no mean error (`null` in summary.json); it is
+/// the run one most wants to look at, and it replots.
+#[test]
+fn plot_replots_a_run_that_diverged_before_its_window() {
+    let (dir, out) = short_hover_with(
+        "plot-diverged",
+        &[
+            "--controller",
+            "ude-paper",
+            "--set",
+            "duration_s=8",
+            "--set",
+            "window_s=[7,8]",
+        ],
+    );
+    assert!(
+        !out.status.success(),
+        "ude-paper diverges (exit code not 0)"
+    );
+    let summary = std::fs::read_to_string(dir.join("summary.json")).unwrap();
+    assert!(summary.contains("\"mean_load_error_m\": null"), "{summary}");
+    let out = qsls(&["plot", dir.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(dir.join("error.png").exists());
+}
+
 #[test]
 fn list_into_a_closed_pipe_ends_quietly() {
     // the reader is gone before qsls writes (as with `qsls list | head -0`)
