@@ -67,17 +67,33 @@ fn shard(dir: &std::path::Path, k: usize, n: usize, seed: u64) {
     shard_of(dir, &vary, &sets, k, n, seed);
 }
 
-/// Run shard `k` of `n` of a 10-run `sim-lissajous` sweep into `dir`.
-fn shard_of(dir: &std::path::Path, vary: &[Vary], sets: &[String], k: usize, n: usize, seed: u64) {
-    let spec = SweepSpec {
+/// A 10-run `sim-lissajous` sweep of `vary` with `sets`.
+fn ten_runs<'a>(
+    vary: &'a [Vary],
+    sets: &'a [String],
+    overrides: &'a Overrides,
+    seed: u64,
+) -> SweepSpec<'a> {
+    SweepSpec {
         scenario: "sim-lissajous",
         runs: 10,
         varies: vary,
         sets,
-        overrides: &Overrides::default(),
+        overrides,
         seed,
-    };
-    let (sweep, timing, runs) = spec
+    }
+}
+
+/// What `sweep.json` holds but for the timing.
+fn without_timing(s: &qsls::sweep::Sweep) -> serde_json::Value {
+    let mut v = serde_json::to_value(s).unwrap();
+    v.as_object_mut().unwrap().remove("timing");
+    v
+}
+
+/// Run shard `k` of `n` of a 10-run `sim-lissajous` sweep into `dir`.
+fn shard_of(dir: &std::path::Path, vary: &[Vary], sets: &[String], k: usize, n: usize, seed: u64) {
+    let (sweep, timing, runs) = ten_runs(vary, sets, &Overrides::default(), seed)
         .run_runs(Some(Shard::new(k, n).unwrap()), false)
         .unwrap();
     write_shard(
@@ -102,16 +118,9 @@ fn tmp(tag: &str) -> std::path::PathBuf {
 #[test]
 fn a_sweep_sharded_four_ways_and_merged_equals_the_unsharded_sweep() {
     let (vary, sets) = small();
-    let whole = SweepSpec {
-        scenario: "sim-lissajous",
-        runs: 10,
-        varies: &vary,
-        sets: &sets,
-        overrides: &Overrides::default(),
-        seed: 5,
-    }
-    .sweep(false)
-    .unwrap();
+    let whole = ten_runs(&vary, &sets, &Overrides::default(), 5)
+        .sweep(false)
+        .unwrap();
     let dir = tmp("merge");
     for k in 0..4 {
         shard(&dir, k, 4, 5);
@@ -120,14 +129,9 @@ fn a_sweep_sharded_four_ways_and_merged_equals_the_unsharded_sweep() {
     assert_eq!(merged.identity, whole.identity);
     assert_eq!(merged.stats, whole.stats);
     assert_eq!(merged.runs, whole.runs);
-    let json = |s: &qsls::sweep::Sweep| {
-        let mut v = serde_json::to_value(s).unwrap();
-        v.as_object_mut().unwrap().remove("timing");
-        v
-    };
     assert_eq!(
-        json(&merged),
-        json(&whole),
+        without_timing(&merged),
+        without_timing(&whole),
         "sweep.json equal but for the timing"
     );
 }
@@ -142,16 +146,9 @@ fn shards_of_diverged_runs_merge_into_the_unsharded_sweep() {
         "duration_s=5".into(),
         "window_s=[4,5]".into(),
     ];
-    let whole = SweepSpec {
-        scenario: "sim-lissajous",
-        runs: 10,
-        varies: &vary,
-        sets: &sets,
-        overrides: &Overrides::default(),
-        seed: 7,
-    }
-    .sweep(false)
-    .unwrap();
+    let whole = ten_runs(&vary, &sets, &Overrides::default(), 7)
+        .sweep(false)
+        .unwrap();
     assert_eq!(whole.stats.failures, 10);
     assert!(whole.runs.iter().any(|r| r.mean_load_error_m.is_nan()));
     let dir = tmp("diverged");
@@ -159,12 +156,7 @@ fn shards_of_diverged_runs_merge_into_the_unsharded_sweep() {
         shard_of(&dir, &vary, &sets, k, 3, 7);
     }
     let merged = merge(&[dir]).unwrap();
-    let json = |s: &qsls::sweep::Sweep| {
-        let mut v = serde_json::to_value(s).unwrap();
-        v.as_object_mut().unwrap().remove("timing");
-        v
-    };
-    assert_eq!(json(&merged), json(&whole));
+    assert_eq!(without_timing(&merged), without_timing(&whole));
 }
 
 #[test]
