@@ -222,6 +222,18 @@ pub fn stats(runs: &[SweepRun]) -> SweepStats {
     }
 }
 
+/// A progress bar of `len` runs drawn with the indicatif `template`, or a hidden one when not
+/// `shown` (sweeps and `qsls validate`).
+pub(crate) fn progress_bar(len: usize, shown: bool, template: &str) -> Result<ProgressBar, String> {
+    let bar = if shown {
+        ProgressBar::new(len as u64)
+    } else {
+        ProgressBar::hidden()
+    };
+    bar.set_style(ProgressStyle::with_template(template).map_err(|e| e.to_string())?);
+    Ok(bar)
+}
+
 /// What a sweep is: its scenario (a built-in name or a JSON file), how many runs, the ranges each
 /// run draws from, the `--set`s and overrides applied to every run before the drawn values, and
 /// the sweep's seed. Run `i` follows from this and `i` alone.
@@ -260,15 +272,11 @@ impl SweepSpec<'_> {
             .filter(|i| shard.is_none_or(|s| i % s.count == s.index))
             .collect();
         let start = std::time::Instant::now();
-        let bar = if progress {
-            ProgressBar::new(indices.len() as u64)
-        } else {
-            ProgressBar::hidden()
-        };
-        bar.set_style(
-            ProgressStyle::with_template("{bar:40} {pos}/{len} runs [{elapsed} < {eta}]")
-                .map_err(|e| e.to_string())?,
-        );
+        let bar = progress_bar(
+            indices.len(),
+            progress,
+            "{bar:40} {pos}/{len} runs [{elapsed} < {eta}]",
+        )?;
         let results: Vec<Result<SweepRun, String>> = indices
             .into_par_iter()
             .map(|i| {

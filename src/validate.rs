@@ -7,7 +7,6 @@ use crate::plot::{Table, plot_run};
 use crate::runner::{RunOutput, Summary};
 use crate::scenario::{self, Criteria, Overrides, PlantKind, Scenario};
 use controller::{Choice, LawKind};
-use indicatif::{ProgressBar, ProgressStyle};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 use std::fmt::Write;
@@ -295,15 +294,11 @@ pub fn validate(
             }
         }
     }
-    let bar = if progress {
-        ProgressBar::new(jobs.len() as u64)
-    } else {
-        ProgressBar::hidden()
-    };
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} runs {msg} [{elapsed}]")
-            .map_err(|e| e.to_string())?,
-    );
+    let bar = crate::sweep::progress_bar(
+        jobs.len(),
+        progress,
+        "{bar:40} {pos}/{len} runs {msg} [{elapsed}]",
+    )?;
     let results: Vec<Result<(Scenario, Role, RunOutput), String>> = jobs
         .into_par_iter()
         .map(|(s, role)| {
