@@ -9,6 +9,7 @@
 //! - [`output`]: CSV and JSON files of a run.
 //! - [`sensing`]: what the controller sees: the true state or the motion-capture loop.
 //! - [`plot`]: PNG plots of a run; [`validate`]: the paper's scenarios, checked, with a report.
+//! - [`stability`]: the sampled closed loop linearised about a hover (`qsls stability`).
 //! - [`sweep`]: many runs of one scenario with random seeds and parameters.
 //!
 //! The control law itself lives in the `controller` crate.
@@ -20,5 +21,6 @@ pub mod plot;
 pub mod runner;
 pub mod scenario;
 pub mod sensing;
+pub mod stability;
 pub mod sweep;
 pub mod validate;

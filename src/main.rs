@@ -117,6 +117,21 @@ enum Cmd {
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
     },
+    /// Linearise a scenario's sampled closed loop about its hover (rigid-body plant, rate loop,
+    /// motors, the controller's filters, over one control period, by central differences): the
+    /// largest eigenvalue magnitude (stable below 1), its mode, and the gain margin of each UDE
+    /// bandwidth. Exit code 0 when stable, 1 when not.
+    Stability {
+        /// Built-in scenario name or path to a scenario JSON file.
+        scenario: String,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        #[command(flatten)]
+        fly: Fly,
+        /// Print the report as JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Run one scenario (a built-in name or a JSON file) and write its time series and summary.
     Run {
         /// Built-in scenario name (see `qsls list`) or path to a scenario JSON file.
@@ -180,6 +195,12 @@ fn main() -> ExitCode {
             scenario,
             sets,
         } => mjcf(&out, &scenario, &sets),
+        Cmd::Stability {
+            scenario,
+            sets,
+            fly,
+            json,
+        } => stability(&scenario, &sets, fly, json),
         Cmd::Run {
             scenario,
             out,
@@ -348,6 +369,23 @@ fn mjcf(out: &Path, which: &str, sets: &[String]) -> Outcome {
         out.display()
     ))?;
     Ok(ExitCode::SUCCESS)
+}
+
+fn stability(which: &str, sets: &[String], fly: Fly, json: bool) -> Outcome {
+    let s = scenario::load_with(which, sets, &fly.overrides()).map_err(Failure::BadInput)?;
+    let report = qsls::stability::analyse(&s).map_err(Failure::BadInput)?;
+    if json {
+        let text =
+            serde_json::to_string_pretty(&report).map_err(|e| Failure::Other(e.to_string()))?;
+        say(&(text + "\n"))?;
+    } else {
+        say(&report.text())?;
+    }
+    Ok(if report.spectral_radius < 1.0 {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    })
 }
 
 fn run(which: &str, out: Option<PathBuf>, sets: &[String], fly: Fly, log_every: usize) -> Outcome {

@@ -99,6 +99,18 @@ impl Sensor {
         Vector3::new(g(), g(), g()) * sigma
     }
 
+    /// The motion-capture loop's memory: the time of its last sample [s] and, at that sample,
+    /// the noisy load and quadrotor positions [m] and filtered velocities [m/s]; `None` before
+    /// the first sample or without motion capture.
+    pub fn memory(&self) -> Option<(f64, [Vector3<f64>; 4])> {
+        self.last.map(|(t, pl, pq, vl, vq)| (t, [pl, pq, vl, vq]))
+    }
+
+    /// Set what [`Sensor::memory`] returns.
+    pub fn set_memory(&mut self, memory: Option<(f64, [Vector3<f64>; 4])>) {
+        self.last = memory.map(|(t, [pl, pq, vl, vq])| (t, pl, pq, vl, vq));
+    }
+
     /// What the controller receives at time `t` [s] for the true state `truth`.
     pub fn measure(&mut self, t: f64, truth: &Measurement) -> Measurement {
         if !self.cfg.motion_capture {

@@ -232,6 +232,33 @@ fn varpi(delta: &Vector3<f64>, y: &Vector3<f64>, k: f64) -> Vector3<f64> {
 }
 
 impl UdeFilters {
+    /// Numbers in [`UdeFilters::vectors`].
+    pub const LEN: usize = 36;
+
+    /// Every vector field, in declaration order (`t` excluded).
+    pub fn vectors(&self) -> [Vector3<f64>; 12] {
+        [
+            self.delta_l,
+            self.delta_c,
+            self.y_l,
+            self.y_c,
+            self.a_l,
+            self.a_c,
+            self.c_l,
+            self.c_c,
+            self.a_x,
+            self.a_y,
+            self.a_x_rate,
+            self.a_y_rate,
+        ]
+    }
+
+    /// Names of [`UdeFilters::vectors`], for reports.
+    pub const NAMES: [&'static str; 12] = [
+        "delta_l", "delta_c", "y_l", "y_c", "a_l", "a_c", "c_l", "c_c", "a_x", "a_y", "a_x_rate",
+        "a_y_rate",
+    ];
+
     /// Filters started at `t` with all four estimates zero (`ϖ(0) = -y(0)`).
     pub fn start(t: f64, y_l: &Vector3<f64>, y_c: &Vector3<f64>) -> Self {
         let zero = Vector3::zeros();
@@ -361,6 +388,42 @@ impl UdeController {
     /// The UDE filter states, once the first update has initialised them.
     pub fn filters(&self) -> Option<&UdeFilters> {
         self.filters.as_ref()
+    }
+
+    /// The filters' evolving state as numbers (every field of [`UdeFilters`] but `t`, in
+    /// declaration order: 12 vectors, 36 numbers), for a linearisation of the sampled loop
+    /// (`qsls stability`); `None` before the first update.
+    pub fn filter_vector(&self) -> Option<Vec<f64>> {
+        let f = self.filters.as_ref()?;
+        Some(f.vectors().iter().flat_map(|v| v.iter().copied()).collect())
+    }
+
+    /// Set the filters from [`UdeController::filter_vector`]'s numbers, as last updated at `t`.
+    pub fn set_filter_vector(&mut self, t: f64, x: &[f64]) -> Result<(), String> {
+        if x.len() != UdeFilters::LEN {
+            return Err(format!(
+                "UDE filter vector: {} numbers, expected {}",
+                x.len(),
+                UdeFilters::LEN
+            ));
+        }
+        let v = |i: usize| Vector3::new(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
+        self.filters = Some(UdeFilters {
+            t,
+            delta_l: v(0),
+            delta_c: v(1),
+            y_l: v(2),
+            y_c: v(3),
+            a_l: v(4),
+            a_c: v(5),
+            c_l: v(6),
+            c_c: v(7),
+            a_x: v(8),
+            a_y: v(9),
+            a_x_rate: v(10),
+            a_y_rate: v(11),
+        });
+        Ok(())
     }
 
     /// The `ude-numdiff` differentiator's states, once the first update has initialised them.
@@ -861,10 +924,7 @@ impl Controller for UdeController {
             Some(f) => {
                 w.u8(1);
                 w.f64(f.t);
-                for v in [
-                    f.delta_l, f.delta_c, f.y_l, f.y_c, f.a_l, f.a_c, f.c_l, f.c_c, f.a_x, f.a_y,
-                    f.a_x_rate, f.a_y_rate,
-                ] {
+                for v in f.vectors() {
                     w.v3(&v);
                 }
             }
