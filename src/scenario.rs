@@ -445,10 +445,24 @@ impl Scenario {
         )?))
     }
 
+    /// The controller's spec with what it is declared to fly with filled in where the scenario
+    /// leaves it open (`null`): the control period is the scenario's, the actuator lag its rigid
+    /// plant's motor time constant (0 on the analytic plant, which has no motors).
+    pub fn law_spec(&self) -> LawSpec {
+        let mut spec = self.controller.clone();
+        let o = &mut spec.options;
+        o.control_period_s.get_or_insert(self.control_period_s);
+        o.actuator_lag_s.get_or_insert(match self.plant.kind {
+            PlantKind::Analytic => 0.0,
+            PlantKind::Mujoco | PlantKind::Rigid => self.plant.airframe.motor_time_constant,
+        });
+        spec
+    }
+
     /// Run the scenario in memory (an error if the plant cannot be built).
     pub fn run(&self) -> Result<RunOutput, String> {
         let mut plant = self.build_plant()?;
-        let mut controller = self.controller.build();
+        let mut controller = self.law_spec().build();
         let trajectory = self.trajectory.build();
         let mut disturbances = Disturbances::new(&self.disturbance);
         let mut sensor = Sensor::new(&self.sensing);

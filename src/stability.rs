@@ -86,7 +86,7 @@ impl ClosedLoopMap {
         sensing.position_noise_m = 0.0;
         sensing.attitude_noise_rad = 0.0;
         let p_d = s.trajectory.build().sample(0.0).p[0];
-        let params = s.controller.ude_params();
+        let params = s.law_spec().ude_params();
         let n_star = -e3();
         Ok(ClosedLoopMap {
             vehicle: s.plant.vehicle(),
@@ -485,7 +485,7 @@ pub fn analyse(s: &Scenario) -> Result<StabilityReport, String> {
     mode.sort_by(|a, b| b.1.total_cmp(&a.1));
     mode.truncate(5);
     let rho = l.magnitude();
-    let g = s.controller.ude_params().gains;
+    let g = s.law_spec().ude_params().gains;
     let mut margins = Vec::new();
     for (name, value) in [
         ("k_l", g.k_l),

@@ -31,7 +31,9 @@ pub mod ude;
 pub use choice::Choice;
 pub use geometric::{GeometricController, GeometricGains, GeometricParams};
 pub use law::{LawKind, LawSpec};
-pub use params::{CableFeedforward, DerivativeModel, Gains, LawOptions, ModelParams, UdeParams};
+pub use params::{
+    CableFeedforward, DerivativeModel, GainSchedule, Gains, LawOptions, ModelParams, UdeParams,
+};
 pub use trajectory::{Trajectory, TrajectoryPoint};
 pub use trajectory_spec::{TrajectoryKind, TrajectorySpec};
 pub use types::{

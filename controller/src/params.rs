@@ -289,6 +289,44 @@ impl Choice for CableFeedforward {
 }
 choice_conversions!(CableFeedforward);
 
+/// How the law's bandwidths follow the loop's declared actuation delay (docs/control-law.md §8).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum GainSchedule {
+    /// The inner loops' gains ([`Gains::scaled`]) scaled by `s = min(1, τ_ref/(h/2 + τ_a))`, with `h` the declared
+    /// control period, `τ_a` the declared actuator lag and `τ_ref` = [`SCHEDULE_TAU_REF_S`]: the
+    /// bandwidths shrink as the delay the law cannot see grows. Default.
+    #[default]
+    ActuationDelay,
+    /// The gains as given, whatever the loop.
+    Fixed,
+}
+
+/// `τ_ref` [s] of [`GainSchedule::ActuationDelay`]: the largest for which every UDE bandwidth
+/// keeps a gain margin of at least 2 over the grid of control periods 1-20 ms and motor lags
+/// 10-50 ms that `qsls stability` was run on (docs/control-law.md §8).
+pub const SCHEDULE_TAU_REF_S: f64 = 0.017;
+
+impl Choice for GainSchedule {
+    const WHAT: &'static str = "gain schedule";
+    const ALL: &'static [Self] = &[GainSchedule::ActuationDelay, GainSchedule::Fixed];
+    fn name(self) -> &'static str {
+        match self {
+            GainSchedule::ActuationDelay => "actuation-delay",
+            GainSchedule::Fixed => "fixed",
+        }
+    }
+    fn help(self) -> &'static str {
+        match self {
+            GainSchedule::ActuationDelay => {
+                "every gain scaled by min(1, tau_ref/(h/2 + tau_a)) from the declared control period and actuator lag"
+            }
+            GainSchedule::Fixed => "the gains as given",
+        }
+    }
+}
+choice_conversions!(GainSchedule);
+
 /// Variants of the law that the paper's text leaves open or prints differently.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -299,6 +337,15 @@ pub struct LawOptions {
     /// `derivatives = numerical`). Default 5: with the differentiators started from their first samples, it flies `hover`,
     /// `sim-lissajous` and `sim-lissajous-nodist`, which 10 and 20 Hz do not (see the README).
     pub numdiff_cutoff_hz: f64,
+    /// How the gains follow the declared actuation delay. Default `actuation-delay`.
+    pub gain_schedule: GainSchedule,
+    /// The control period `h` the law is declared to run at [s]. `null` (default): in a
+    /// scenario, the scenario's `control_period_s`; elsewhere 0.
+    pub control_period_s: Option<f64>,
+    /// The actuators' lag `τ_a` the law is declared to fly with [s] (the motors' first-order time
+    /// constant). `null` (default): in a scenario, its rigid plant's
+    /// `plant.airframe.motor_time_constant` (0 on the analytic plant); elsewhere 0.
+    pub actuator_lag_s: Option<f64>,
 }
 
 impl Default for LawOptions {
@@ -307,6 +354,9 @@ impl Default for LawOptions {
             cable_feedforward: CableFeedforward::Unit,
             derivatives: DerivativeModel::DisturbanceAware,
             numdiff_cutoff_hz: 5.0,
+            gain_schedule: GainSchedule::ActuationDelay,
+            control_period_s: None,
+            actuator_lag_s: None,
         }
     }
 }
@@ -333,11 +383,62 @@ impl LawOptions {
     )];
 
     pub fn validate(&self) -> Result<(), String> {
-        check_fields("", &Self::FIELDS, self)
+        check_fields("", &Self::FIELDS, self)?;
+        for (name, v) in [
+            ("control_period_s", self.control_period_s),
+            ("actuator_lag_s", self.actuator_lag_s),
+        ] {
+            if let Some(v) = v {
+                Bound::non_negative(10.0).check(name, "s", v)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// The factor every gain is scaled by ([`GainSchedule`]).
+    pub fn schedule_scale(&self) -> f64 {
+        match self.gain_schedule {
+            GainSchedule::Fixed => 1.0,
+            GainSchedule::ActuationDelay => {
+                let delay =
+                    self.control_period_s.unwrap_or(0.0) / 2.0 + self.actuator_lag_s.unwrap_or(0.0);
+                if delay > SCHEDULE_TAU_REF_S {
+                    SCHEDULE_TAU_REF_S / delay
+                } else {
+                    1.0
+                }
+            }
+        }
+    }
+}
+
+impl Gains {
+    /// The gains of the inner loops times `s`: the cable loop's `k_n`, `k_ω`, the thrust
+    /// direction's `k_ωQ` and the four UDE bandwidths. The load loop's `k_p`, `k_2` (1 1/s, far
+    /// below any actuation delay's reach) and the yaw gain `k_ψ` are left as they are.
+    pub fn scaled(&self, s: f64) -> Gains {
+        Gains {
+            k_p: self.k_p,
+            k_2: self.k_2,
+            k_n: self.k_n * s,
+            k_omega: self.k_omega * s,
+            k_psi: self.k_psi,
+            k_omega_q: self.k_omega_q * s,
+            k_l: self.k_l * s,
+            k_c: self.k_c * s,
+            k_x: self.k_x * s,
+            k_y: self.k_y * s,
+        }
     }
 }
 
 impl UdeParams {
+    /// The gains the law flies with: [`UdeParams::gains`] as [`LawOptions::gain_schedule`] scales
+    /// them.
+    pub fn gains_in_use(&self) -> Gains {
+        self.gains.scaled(self.options.schedule_scale())
+    }
+
     pub fn validate(&self) -> Result<(), String> {
         self.model.validate()?;
         self.gains.validate()?;

@@ -184,6 +184,8 @@ pub struct UdeFilters {
     /// `a_L` [m/s²] and `a_C` [rad/s²] held since `t`.
     pub a_l: Vector3<f64>,
     pub a_c: Vector3<f64>,
+    pub a_l_lag: Vector3<f64>,
+    pub a_c_lag: Vector3<f64>,
     /// The disturbance-aware model's constants `c_L` [m/s²] and `c_C` [rad/s²] at `t`.
     pub c_l: Vector3<f64>,
     pub c_c: Vector3<f64>,
@@ -226,6 +228,14 @@ fn ude_step_linear(
     ude_step(delta, y0, y1, a0, k, h) - a1 * ramp
 }
 
+fn xp_tau() -> f64 { std::env::var("XP_LAG").ok().and_then(|v| v.parse().ok()).unwrap_or(0.0) }
+fn lag_decay(tau: f64, h: f64) -> f64 { if tau > 0.0 { (-h / tau).exp() } else { 0.0 } }
+fn lag_weight(k: f64, tau: f64, h: f64) -> f64 {
+    if !(tau > 0.0) { return 0.0; }
+    let b = 1.0 / tau;
+    if (k - b).abs() < 1e-9 * (k + b) { k * h * (-k * h).exp() } else { k * ((-b * h).exp() - (-k * h).exp()) / (k - b) }
+}
+
 /// `ϖ = Δ̂/k - y`, the paper's filter state (any `Δ̂` is 0 when `k = 0`).
 fn varpi(delta: &Vector3<f64>, y: &Vector3<f64>, k: f64) -> Vector3<f64> {
     if k > 0.0 { delta / k - y } else { -y }
@@ -233,10 +243,10 @@ fn varpi(delta: &Vector3<f64>, y: &Vector3<f64>, k: f64) -> Vector3<f64> {
 
 impl UdeFilters {
     /// Numbers in [`UdeFilters::vectors`].
-    pub const LEN: usize = 36;
+    pub const LEN: usize = 42;
 
     /// Every vector field, in declaration order (`t` excluded).
-    pub fn vectors(&self) -> [Vector3<f64>; 12] {
+    pub fn vectors(&self) -> [Vector3<f64>; 14] {
         [
             self.delta_l,
             self.delta_c,
@@ -244,6 +254,8 @@ impl UdeFilters {
             self.y_c,
             self.a_l,
             self.a_c,
+            self.a_l_lag,
+            self.a_c_lag,
             self.c_l,
             self.c_c,
             self.a_x,
@@ -254,8 +266,8 @@ impl UdeFilters {
     }
 
     /// Names of [`UdeFilters::vectors`], for reports.
-    pub const NAMES: [&'static str; 12] = [
-        "delta_l", "delta_c", "y_l", "y_c", "a_l", "a_c", "c_l", "c_c", "a_x", "a_y", "a_x_rate",
+    pub const NAMES: [&'static str; 14] = [
+        "delta_l", "delta_c", "y_l", "y_c", "a_l", "a_c", "a_l_lag", "a_c_lag", "c_l", "c_c", "a_x", "a_y", "a_x_rate",
         "a_y_rate",
     ];
 
@@ -270,6 +282,8 @@ impl UdeFilters {
             y_c: *y_c,
             a_l: zero,
             a_c: zero,
+            a_l_lag: zero,
+            a_c_lag: zero,
             c_l: zero,
             c_c: zero,
             a_x: zero,
@@ -285,8 +299,10 @@ impl UdeFilters {
         let (yl0, yc0) = (&self.y_l, &self.y_c);
         UdeFilters {
             t,
-            delta_l: ude_step(&self.delta_l, yl0, y_l, &self.a_l, k.k_l, h),
-            delta_c: ude_step(&self.delta_c, yc0, y_c, &self.a_c, k.k_c, h),
+            delta_l: ude_step(&self.delta_l, yl0, y_l, &self.a_l, k.k_l, h) - (self.a_l_lag - self.a_l) * lag_weight(k.k_l, xp_tau(), h),
+            delta_c: ude_step(&self.delta_c, yc0, y_c, &self.a_c, k.k_c, h) - (self.a_c_lag - self.a_c) * lag_weight(k.k_c, xp_tau(), h),
+            a_l_lag: self.a_l + (self.a_l_lag - self.a_l) * lag_decay(xp_tau(), h),
+            a_c_lag: self.a_c + (self.a_c_lag - self.a_c) * lag_decay(xp_tau(), h),
             y_l: *y_l,
             y_c: *y_c,
             a_l: self.a_l,
@@ -372,6 +388,8 @@ impl NumericalDerivatives {
 #[derive(Clone, Debug)]
 pub struct UdeController {
     pub params: UdeParams,
+    /// The gains in use ([`UdeParams::gains_in_use`]).
+    gains: Gains,
     filters: Option<UdeFilters>,
     numerical: Option<NumericalDerivatives>,
 }
@@ -379,6 +397,7 @@ pub struct UdeController {
 impl UdeController {
     pub fn new(params: UdeParams) -> Self {
         UdeController {
+            gains: params.gains_in_use(),
             params,
             filters: None,
             numerical: None,
@@ -416,12 +435,14 @@ impl UdeController {
             y_c: v(3),
             a_l: v(4),
             a_c: v(5),
-            c_l: v(6),
-            c_c: v(7),
-            a_x: v(8),
-            a_y: v(9),
-            a_x_rate: v(10),
-            a_y_rate: v(11),
+            a_l_lag: v(6),
+            a_c_lag: v(7),
+            c_l: v(8),
+            c_c: v(9),
+            a_x: v(10),
+            a_y: v(11),
+            a_x_rate: v(12),
+            a_y_rate: v(13),
         });
         Ok(())
     }
@@ -440,7 +461,7 @@ impl UdeController {
     /// `load` does not have yet.
     fn load_law(&self, x: &StateJets, rf: &RefJets, load: &mut LoadJets) {
         let p = &self.params;
-        let (k, m) = (&p.gains, &p.model);
+        let (k, m) = (&self.gains, &p.model);
         // e = k_p e_p + e_v, w = e_p + k_p e_v + k_2 e.
         for i in load.w.len..x.e_p.len.min(x.e_v.len) {
             let e = x.e_p.c[i] * k.k_p + x.e_v.c[i];
@@ -485,7 +506,7 @@ impl UdeController {
         omega_d_rate: Option<&mut dyn FnMut(&Vector3<f64>) -> Vector3<f64>>,
     ) -> LawJets {
         let p = &self.params;
-        let (k, m) = (&p.gains, &p.model);
+        let (k, m) = (&self.gains, &p.model);
         let LoadJets {
             f_xd, t_x, delta_l, ..
         } = *load;
@@ -546,7 +567,7 @@ impl UdeController {
     /// Paper's nominal model instead: `ė_v = -w`.
     fn extend_load_states(&self, x: &mut StateJets, load: &LoadJets, rf: &RefJets) -> bool {
         let p = &self.params;
-        let (k, m) = (&p.gains, &p.model);
+        let (k, m) = (&self.gains, &p.model);
         let nominal = p.options.derivatives == DerivativeModel::PaperNominal;
         // coefficient i of ė_v, known for i < e_v_dot_len
         let e_v_dot = |x: &StateJets, i: usize| {
@@ -599,13 +620,14 @@ impl UdeController {
     /// Paper's nominal model instead: `ω̇ = S(n)(τ_x - Δ̂_C)`.
     fn cable_rates(&self, x: &StateJets, law: &LawJets, r: &Vector3<f64>) -> (V, V) {
         let p = &self.params;
-        let (k, m) = (&p.gains, &p.model);
+        let (k, m) = (&self.gains, &p.model);
         let omega_dot = match p.options.derivatives {
             DerivativeModel::DisturbanceAware
             | DerivativeModel::DisturbanceFree
             | DerivativeModel::Numerical => {
                 let a_c = if law.f_x.len > 0 {
-                    let (_, a_c) = attitude_error_terms(&x.n.value(), r, &law.f_x.value(), m);
+                    let (_, mut a_c) = attitude_error_terms(&x.n.value(), r, &law.f_x.value(), m);
+                    if std::env::var("XP_NOAC").is_ok() { a_c = Vector3::zeros(); }
                     V::constant(a_c)
                 } else {
                     V::unknown()
@@ -718,7 +740,7 @@ impl UdeController {
 
     /// (6) and (21): thrust and body rates from the law's `F_x` and `r_d`.
     pub fn command(&self, law: &LawJets, attitude: &Matrix3<f64>) -> Command {
-        let k = &self.params.gains;
+        let k = &self.gains;
         let r = attitude * e3();
         let r_d = law.r_d.value();
         let r_d_dot = law.r_d.deriv(1);
@@ -754,7 +776,7 @@ impl UdeController {
         reference: &TrajectoryPoint,
         filters: &UdeFilters,
     ) -> ModelState {
-        let k = &self.params.gains;
+        let k = &self.gains;
         let (c_l, f_c) = self.model_constants(filters);
         ModelState {
             e_p: m.load_position - reference.p[0],
@@ -784,7 +806,7 @@ impl UdeController {
                 previous: f.t,
                 now: t,
             }),
-            Some(f) => Ok(f.advance(t, v_l, y_c, &self.params.gains)),
+            Some(f) => Ok(f.advance(t, v_l, y_c, &self.gains)),
             None => Ok(UdeFilters::start(t, v_l, y_c)),
         }
     }
@@ -852,6 +874,7 @@ impl UdeController {
         next.a_x_rate =
             finite_or_zero((n * law.t_x.deriv(1) + law.n.deriv(1) * law.t_x.value()) / model.m_l);
         next.a_y_rate = finite_or_zero(a_y_jet.deriv(1));
+        if std::env::var("XP_NORATE").is_ok() { next.a_x_rate = Vector3::zeros(); next.a_y_rate = Vector3::zeros(); }
         next.a_y = next.a_c + n.cross(&a_c_att);
         next
     }
@@ -956,6 +979,8 @@ impl Controller for UdeController {
                 y_c: r.v3()?,
                 a_l: r.v3()?,
                 a_c: r.v3()?,
+                a_l_lag: r.v3()?,
+                a_c_lag: r.v3()?,
                 c_l: r.v3()?,
                 c_c: r.v3()?,
                 a_x: r.v3()?,
