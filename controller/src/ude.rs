@@ -184,8 +184,6 @@ pub struct UdeFilters {
     /// `a_L` [m/s²] and `a_C` [rad/s²] held since `t`.
     pub a_l: Vector3<f64>,
     pub a_c: Vector3<f64>,
-    pub a_l_lag: Vector3<f64>,
-    pub a_c_lag: Vector3<f64>,
     /// The disturbance-aware model's constants `c_L` [m/s²] and `c_C` [rad/s²] at `t`.
     pub c_l: Vector3<f64>,
     pub c_c: Vector3<f64>,
@@ -228,14 +226,6 @@ fn ude_step_linear(
     ude_step(delta, y0, y1, a0, k, h) - a1 * ramp
 }
 
-fn xp_tau() -> f64 { std::env::var("XP_LAG").ok().and_then(|v| v.parse().ok()).unwrap_or(0.0) }
-fn lag_decay(tau: f64, h: f64) -> f64 { if tau > 0.0 { (-h / tau).exp() } else { 0.0 } }
-fn lag_weight(k: f64, tau: f64, h: f64) -> f64 {
-    if !(tau > 0.0) { return 0.0; }
-    let b = 1.0 / tau;
-    if (k - b).abs() < 1e-9 * (k + b) { k * h * (-k * h).exp() } else { k * ((-b * h).exp() - (-k * h).exp()) / (k - b) }
-}
-
 /// `ϖ = Δ̂/k - y`, the paper's filter state (any `Δ̂` is 0 when `k = 0`).
 fn varpi(delta: &Vector3<f64>, y: &Vector3<f64>, k: f64) -> Vector3<f64> {
     if k > 0.0 { delta / k - y } else { -y }
@@ -243,10 +233,10 @@ fn varpi(delta: &Vector3<f64>, y: &Vector3<f64>, k: f64) -> Vector3<f64> {
 
 impl UdeFilters {
     /// Numbers in [`UdeFilters::vectors`].
-    pub const LEN: usize = 42;
+    pub const LEN: usize = 36;
 
     /// Every vector field, in declaration order (`t` excluded).
-    pub fn vectors(&self) -> [Vector3<f64>; 14] {
+    pub fn vectors(&self) -> [Vector3<f64>; 12] {
         [
             self.delta_l,
             self.delta_c,
@@ -254,8 +244,6 @@ impl UdeFilters {
             self.y_c,
             self.a_l,
             self.a_c,
-            self.a_l_lag,
-            self.a_c_lag,
             self.c_l,
             self.c_c,
             self.a_x,
@@ -266,8 +254,8 @@ impl UdeFilters {
     }
 
     /// Names of [`UdeFilters::vectors`], for reports.
-    pub const NAMES: [&'static str; 14] = [
-        "delta_l", "delta_c", "y_l", "y_c", "a_l", "a_c", "a_l_lag", "a_c_lag", "c_l", "c_c", "a_x", "a_y", "a_x_rate",
+    pub const NAMES: [&'static str; 12] = [
+        "delta_l", "delta_c", "y_l", "y_c", "a_l", "a_c", "c_l", "c_c", "a_x", "a_y", "a_x_rate",
         "a_y_rate",
     ];
 
@@ -282,8 +270,6 @@ impl UdeFilters {
             y_c: *y_c,
             a_l: zero,
             a_c: zero,
-            a_l_lag: zero,
-            a_c_lag: zero,
             c_l: zero,
             c_c: zero,
             a_x: zero,
@@ -299,10 +285,8 @@ impl UdeFilters {
         let (yl0, yc0) = (&self.y_l, &self.y_c);
         UdeFilters {
             t,
-            delta_l: ude_step(&self.delta_l, yl0, y_l, &self.a_l, k.k_l, h) - (self.a_l_lag - self.a_l) * lag_weight(k.k_l, xp_tau(), h),
-            delta_c: ude_step(&self.delta_c, yc0, y_c, &self.a_c, k.k_c, h) - (self.a_c_lag - self.a_c) * lag_weight(k.k_c, xp_tau(), h),
-            a_l_lag: self.a_l + (self.a_l_lag - self.a_l) * lag_decay(xp_tau(), h),
-            a_c_lag: self.a_c + (self.a_c_lag - self.a_c) * lag_decay(xp_tau(), h),
+            delta_l: ude_step(&self.delta_l, yl0, y_l, &self.a_l, k.k_l, h),
+            delta_c: ude_step(&self.delta_c, yc0, y_c, &self.a_c, k.k_c, h),
             y_l: *y_l,
             y_c: *y_c,
             a_l: self.a_l,
@@ -435,14 +419,12 @@ impl UdeController {
             y_c: v(3),
             a_l: v(4),
             a_c: v(5),
-            a_l_lag: v(6),
-            a_c_lag: v(7),
-            c_l: v(8),
-            c_c: v(9),
-            a_x: v(10),
-            a_y: v(11),
-            a_x_rate: v(12),
-            a_y_rate: v(13),
+            c_l: v(6),
+            c_c: v(7),
+            a_x: v(8),
+            a_y: v(9),
+            a_x_rate: v(10),
+            a_y_rate: v(11),
         });
         Ok(())
     }
@@ -626,8 +608,7 @@ impl UdeController {
             | DerivativeModel::DisturbanceFree
             | DerivativeModel::Numerical => {
                 let a_c = if law.f_x.len > 0 {
-                    let (_, mut a_c) = attitude_error_terms(&x.n.value(), r, &law.f_x.value(), m);
-                    if std::env::var("XP_NOAC").is_ok() { a_c = Vector3::zeros(); }
+                    let (_, a_c) = attitude_error_terms(&x.n.value(), r, &law.f_x.value(), m);
                     V::constant(a_c)
                 } else {
                     V::unknown()
@@ -874,7 +855,6 @@ impl UdeController {
         next.a_x_rate =
             finite_or_zero((n * law.t_x.deriv(1) + law.n.deriv(1) * law.t_x.value()) / model.m_l);
         next.a_y_rate = finite_or_zero(a_y_jet.deriv(1));
-        if std::env::var("XP_NORATE").is_ok() { next.a_x_rate = Vector3::zeros(); next.a_y_rate = Vector3::zeros(); }
         next.a_y = next.a_c + n.cross(&a_c_att);
         next
     }
@@ -979,8 +959,6 @@ impl Controller for UdeController {
                 y_c: r.v3()?,
                 a_l: r.v3()?,
                 a_c: r.v3()?,
-                a_l_lag: r.v3()?,
-                a_c_lag: r.v3()?,
                 c_l: r.v3()?,
                 c_c: r.v3()?,
                 a_x: r.v3()?,
