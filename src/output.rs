@@ -55,6 +55,9 @@ pub mod col {
     pub const DELTA_L_HAT: Vec3 = v("delta_l_hat", "m_s2");
     pub const DELTA_C_HAT: Vec3 = v("delta_c_hat", "rad_s2");
     pub const T_X: &str = "t_x_n";
+    /// The cable length the law used, and whether it is the measured one (1) or the told (0).
+    pub const ELL: &str = "ell_in_use_m";
+    pub const ELL_MEASURED: &str = "ell_measured";
     pub const E_R: Vec3 = v("e_r", "1");
     // the geometric law's terms
     pub const LOAD_FORCE_A: Vec3 = v("load_force_a", "n");
@@ -121,6 +124,10 @@ pub fn columns(law: &LawTerms) -> Vec<Column> {
             c.extend(vec3(col::DELTA_C_HAT, |s| ude(s, |u| u.delta_c_hat)));
             c.push(scalar(col::T_X, |s| ude(s, |u| u.t_x)));
             c.extend(vec3(col::E_R, |s| ude(s, |u| u.e_r)));
+            c.push(scalar(col::ELL, |s| ude(s, |u| u.ell)));
+            c.push(scalar(col::ELL_MEASURED, |s| {
+                ude(s, |u| u.ell_measured as u8 as f64)
+            }));
         }
         LawTerms::Geometric(_) => {
             c.extend(vec3(col::LOAD_FORCE_A, |s| geometric(s, |g| g.load_force)));

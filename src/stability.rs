@@ -13,7 +13,7 @@
 //! - the **motion-capture loop's memory** (12, when it is on): the previous sample's positions
 //!   and filtered velocities (its noise is set to zero here);
 //! - the **controller's memory**: the UDE law's filter states ([`UdeFilters`], 36 numbers)
-//!   as of the previous update.
+//!   as of the previous update, and the measured cable length `ℓ̂` where the law measures it.
 //!
 //! [`ClosedLoopMap::step`] is the map `x_k → x_{k+1}` over one control period. Its fixed point (a
 //! hover, found by Newton's method from the ideal hover, so a tether offset or wrong parameters
@@ -105,7 +105,7 @@ impl ClosedLoopMap {
 
     /// Numbers in the state.
     pub fn len(&self) -> usize {
-        PLANT_LEN + self.sensor_len() + UdeFilters::LEN
+        PLANT_LEN + self.sensor_len() + UdeController::new(self.params).filter_vector_len()
     }
 
     fn sensor_len(&self) -> usize {
@@ -141,6 +141,9 @@ impl ClosedLoopMap {
         }
         for name in UdeFilters::NAMES {
             l.extend(xyz(&format!("ude.{name}")));
+        }
+        if l.len() < self.len() {
+            l.push("ude.ell_hat".into());
         }
         l
     }

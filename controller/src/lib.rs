@@ -16,6 +16,7 @@
 //! Frame: the paper's inertial frame, `e3` down, gravity `+g e3`. No I/O in this crate.
 
 pub mod choice;
+pub mod estimators;
 pub mod fields;
 pub mod geometric;
 pub mod jet;
@@ -32,7 +33,8 @@ pub use choice::Choice;
 pub use geometric::{GeometricController, GeometricGains, GeometricParams};
 pub use law::{LawKind, LawSpec};
 pub use params::{
-    CableFeedforward, DerivativeModel, GainSchedule, Gains, LawOptions, ModelParams, UdeParams,
+    CableFeedforward, CableLengthSource, DerivativeModel, GainSchedule, Gains, LawOptions,
+    ModelParams, UdeParams,
 };
 pub use trajectory::{Trajectory, TrajectoryPoint};
 pub use trajectory_spec::{TrajectoryKind, TrajectorySpec};

@@ -327,6 +327,39 @@ impl Choice for GainSchedule {
 }
 choice_conversions!(GainSchedule);
 
+/// Which cable length the law uses (docs/control-law.md §9).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum CableLengthSource {
+    /// `‖p_Q - p_L‖` from the measured positions, filtered (`controller::estimators`), once it
+    /// has seen 0.2 s of plausible samples; the told `ℓ` before that and when the samples stop
+    /// being plausible for 1 s. Default.
+    #[default]
+    Measured,
+    /// The told `model.ell` throughout.
+    Told,
+}
+
+impl Choice for CableLengthSource {
+    const WHAT: &'static str = "cable length source";
+    const ALL: &'static [Self] = &[CableLengthSource::Measured, CableLengthSource::Told];
+    fn name(self) -> &'static str {
+        match self {
+            CableLengthSource::Measured => "measured",
+            CableLengthSource::Told => "told",
+        }
+    }
+    fn help(self) -> &'static str {
+        match self {
+            CableLengthSource::Measured => {
+                "the filtered distance between the measured positions, the told length as start and fallback"
+            }
+            CableLengthSource::Told => "the told model.ell throughout",
+        }
+    }
+}
+choice_conversions!(CableLengthSource);
+
 /// Variants of the law that the paper's text leaves open or prints differently.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -339,6 +372,8 @@ pub struct LawOptions {
     pub numdiff_cutoff_hz: f64,
     /// How the gains follow the declared actuation delay. Default `actuation-delay`.
     pub gain_schedule: GainSchedule,
+    /// Which cable length the law uses. Default `measured`.
+    pub cable_length: CableLengthSource,
     /// The control period `h` the law is declared to run at [s]. `null` (default): in a
     /// scenario, the scenario's `control_period_s`; elsewhere 0.
     pub control_period_s: Option<f64>,
@@ -355,6 +390,7 @@ impl Default for LawOptions {
             derivatives: DerivativeModel::DisturbanceAware,
             numdiff_cutoff_hz: 5.0,
             gain_schedule: GainSchedule::ActuationDelay,
+            cable_length: CableLengthSource::Measured,
             control_period_s: None,
             actuator_lag_s: None,
         }

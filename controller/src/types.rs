@@ -140,6 +140,10 @@ pub struct UdeTerms {
     pub f_x: Vector3<f64>,
     /// Desired thrust axis `r_d = -F_x/‖F_x‖`.
     pub r_d: Vector3<f64>,
+    /// The cable length the law used [m] (docs/control-law.md §9), and whether it is the one
+    /// measured from the positions (else the told one).
+    pub ell: f64,
+    pub ell_measured: bool,
 }
 
 /// The geometric law's terms ([SLK13], `controller::geometric`). `q = -n` is its cable

@@ -19,9 +19,12 @@
 //! model, and this repeats until `r_d` is known to first order. Every coefficient carried is
 //! exact; none is estimated.
 
+use crate::estimators::CableLengthEstimate;
 use crate::jet::{Jet, VJet};
 use crate::math::{cable_state, e3, project_out, wrap_angle, yaw_of};
-use crate::params::{CableFeedforward, DerivativeModel, Gains, ModelParams, UdeParams};
+use crate::params::{
+    CableFeedforward, CableLengthSource, DerivativeModel, Gains, ModelParams, UdeParams,
+};
 use crate::state::{StateReader, StateWriter};
 use crate::trajectory::TrajectoryPoint;
 use crate::types::{
@@ -29,6 +32,9 @@ use crate::types::{
     check_inputs,
 };
 use nalgebra::{Matrix3, Vector3};
+
+/// Format of [`UdeController::save_state`]: 2 adds the cable-length estimate.
+const STATE_VERSION: u32 = 2;
 
 /// Jets carry orders 0..=3 (`F⃛_xd` is the highest derivative the law needs).
 pub const ORDERS: usize = 4;
@@ -374,6 +380,10 @@ pub struct UdeController {
     pub params: UdeParams,
     /// The gains in use ([`UdeParams::gains_in_use`]).
     gains: Gains,
+    /// The model in use: the told one with the measured cable length where it is used.
+    model: ModelParams,
+    /// The cable length measured from the positions (`options.cable_length = measured`).
+    cable_length: Option<CableLengthEstimate>,
     filters: Option<UdeFilters>,
     numerical: Option<NumericalDerivatives>,
 }
@@ -382,6 +392,8 @@ impl UdeController {
     pub fn new(params: UdeParams) -> Self {
         UdeController {
             gains: params.gains_in_use(),
+            model: params.model,
+            cable_length: None,
             params,
             filters: None,
             numerical: None,
@@ -398,18 +410,40 @@ impl UdeController {
     /// (`qsls stability`); `None` before the first update.
     pub fn filter_vector(&self) -> Option<Vec<f64>> {
         let f = self.filters.as_ref()?;
-        Some(f.vectors().iter().flat_map(|v| v.iter().copied()).collect())
+        let mut x: Vec<f64> = f.vectors().iter().flat_map(|v| v.iter().copied()).collect();
+        if let Some(e) = &self.cable_length {
+            x.push(e.ell);
+        }
+        Some(x)
+    }
+
+    /// Numbers in [`UdeController::filter_vector`]: the filters', and `ℓ̂` where the cable
+    /// length is measured.
+    pub fn filter_vector_len(&self) -> usize {
+        UdeFilters::LEN + (self.params.options.cable_length == CableLengthSource::Measured) as usize
+    }
+
+    /// The cable-length estimate, where the cable length is measured and once updated.
+    pub fn cable_length(&self) -> Option<&CableLengthEstimate> {
+        self.cable_length.as_ref()
     }
 
     /// Set the filters from [`UdeController::filter_vector`]'s numbers, as last updated at `t`.
+    /// A measured `ℓ̂` is taken as warmed up and fresh at `t`.
     pub fn set_filter_vector(&mut self, t: f64, x: &[f64]) -> Result<(), String> {
-        if x.len() != UdeFilters::LEN {
+        if x.len() != self.filter_vector_len() {
             return Err(format!(
                 "UDE filter vector: {} numbers, expected {}",
                 x.len(),
-                UdeFilters::LEN
+                self.filter_vector_len()
             ));
         }
+        self.cable_length = x.get(UdeFilters::LEN).map(|&ell| CableLengthEstimate {
+            ell,
+            t,
+            last_plausible_t: t,
+            plausible_s: f64::INFINITY,
+        });
         let v = |i: usize| Vector3::new(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
         self.filters = Some(UdeFilters {
             t,
@@ -443,7 +477,7 @@ impl UdeController {
     /// `load` does not have yet.
     fn load_law(&self, x: &StateJets, rf: &RefJets, load: &mut LoadJets) {
         let p = &self.params;
-        let (k, m) = (&self.gains, &p.model);
+        let (k, m) = (&self.gains, &self.model);
         // e = k_p e_p + e_v, w = e_p + k_p e_v + k_2 e.
         for i in load.w.len..x.e_p.len.min(x.e_v.len) {
             let e = x.e_p.c[i] * k.k_p + x.e_v.c[i];
@@ -488,7 +522,7 @@ impl UdeController {
         omega_d_rate: Option<&mut dyn FnMut(&Vector3<f64>) -> Vector3<f64>>,
     ) -> LawJets {
         let p = &self.params;
-        let (k, m) = (&self.gains, &p.model);
+        let (k, m) = (&self.gains, &self.model);
         let LoadJets {
             f_xd, t_x, delta_l, ..
         } = *load;
@@ -549,7 +583,7 @@ impl UdeController {
     /// Paper's nominal model instead: `ė_v = -w`.
     fn extend_load_states(&self, x: &mut StateJets, load: &LoadJets, rf: &RefJets) -> bool {
         let p = &self.params;
-        let (k, m) = (&self.gains, &p.model);
+        let (k, m) = (&self.gains, &self.model);
         let nominal = p.options.derivatives == DerivativeModel::PaperNominal;
         // coefficient i of ė_v, known for i < e_v_dot_len
         let e_v_dot = |x: &StateJets, i: usize| {
@@ -602,7 +636,7 @@ impl UdeController {
     /// Paper's nominal model instead: `ω̇ = S(n)(τ_x - Δ̂_C)`.
     fn cable_rates(&self, x: &StateJets, law: &LawJets, r: &Vector3<f64>) -> (V, V) {
         let p = &self.params;
-        let (k, m) = (&self.gains, &p.model);
+        let (k, m) = (&self.gains, &self.model);
         let omega_dot = match p.options.derivatives {
             DerivativeModel::DisturbanceAware
             | DerivativeModel::DisturbanceFree
@@ -774,6 +808,29 @@ impl UdeController {
 
 /// The steps of [`UdeController::update`], in order.
 impl UdeController {
+    /// The update with the model in use set: measure the cable, advance the UDEs, evaluate the
+    /// law (13)-(21), check it is defined, hold the model accelerations for the next step.
+    fn update_law(
+        &mut self,
+        t: f64,
+        m: &Measurement,
+        reference: &TrajectoryPoint,
+    ) -> Result<ControlOutput, ControlError> {
+        let (n, omega) = cable_state(m)?;
+        let filters = self.filters_at(t, &m.load_velocity, &n.cross(&omega))?;
+        let x = self.model_state(m, (n, omega), reference, &filters);
+        let r = m.attitude * e3();
+        let (law, numerical) = self.law_at(&x, reference, &r, t);
+        let command = self.command(&law, &m.attitude);
+        Self::check_defined(&law, &command)?;
+        self.filters = Some(self.hold_model_accelerations(filters, &law, &n, &omega, &r));
+        self.numerical = numerical;
+        Ok(ControlOutput {
+            command,
+            diagnostics: Self::diagnostics(&x, &law, &r),
+        })
+    }
+
     /// The UDE filters advanced to `t` with the new measurements (started at the first update:
     /// `ϖ_L(0) = -v_L(0)`, `ϖ_C(0) = -S(n(0)) ω(0)`, every estimate zero).
     fn filters_at(
@@ -833,7 +890,7 @@ impl UdeController {
         omega: &Vector3<f64>,
         r: &Vector3<f64>,
     ) -> UdeFilters {
-        let model = &self.params.model;
+        let model = &self.model;
         let tau_x = law.tau_x.value();
         let (a_l_att, a_c_att) = attitude_error_terms(n, r, &law.f_x.value(), model);
         let mut next = filters;
@@ -877,6 +934,9 @@ impl UdeController {
                 tau_x: law.tau_x.value(),
                 f_x: law.f_x.value(),
                 r_d: law.r_d.value(),
+                // filled in by `update`, which knows where ℓ came from
+                ell: f64::NAN,
+                ell_measured: false,
             }),
         }
     }
@@ -892,36 +952,55 @@ impl Controller for UdeController {
         reference: &TrajectoryPoint,
     ) -> Result<ControlOutput, ControlError> {
         check_inputs(t, m, reference)?;
-        let (n, omega) = cable_state(m)?;
-        let filters = self.filters_at(t, &m.load_velocity, &n.cross(&omega))?;
-        let x = self.model_state(m, (n, omega), reference, &filters);
-        let r = m.attitude * e3();
-        let (law, numerical) = self.law_at(&x, reference, &r, t);
-        let command = self.command(&law, &m.attitude);
-        Self::check_defined(&law, &command)?;
-        self.filters = Some(self.hold_model_accelerations(filters, &law, &n, &omega, &r));
-        self.numerical = numerical;
-        Ok(ControlOutput {
-            command,
-            diagnostics: Self::diagnostics(&x, &law, &r),
-        })
+        // §9: the cable length the law uses now
+        let told = self.params.model.ell;
+        let cable_length = match self.params.options.cable_length {
+            CableLengthSource::Told => None,
+            CableLengthSource::Measured => Some(
+                self.cable_length
+                    .unwrap_or_else(|| CableLengthEstimate::start(t, told))
+                    .advance(t, m, told),
+            ),
+        };
+        let (ell, ell_measured) = cable_length.map_or((told, false), |e| e.in_use(told));
+        let previous_model = self.model;
+        self.model = ModelParams {
+            ell,
+            ..self.params.model
+        };
+        match self.update_law(t, m, reference) {
+            Ok(mut out) => {
+                self.cable_length = cable_length;
+                if let LawTerms::Ude(u) = &mut out.diagnostics.law {
+                    (u.ell, u.ell_measured) = (ell, ell_measured);
+                }
+                Ok(out)
+            }
+            Err(e) => {
+                self.model = previous_model;
+                Err(e)
+            }
+        }
     }
 
     fn reset(&mut self) {
         self.filters = None;
         self.numerical = None;
+        self.cable_length = None;
+        self.model = self.params.model;
     }
 
     fn name(&self) -> &'static str {
         "ude"
     }
 
-    /// Format 1: the four UDE filters (`t`, `Δ̂_L`, `Δ̂_C`, `y_L`, `y_C`, `a_L`, `a_C`, `c_L`,
-    /// `c_C`, `a_X`, `a_Y`, and the rates of `a_X`, `a_Y`), then the numerical differentiator
-    /// (`t`, the last samples of `F_xd`, `ω_d`, `r_d`, their filtered rates, the valid samples
-    /// seen of each), each after a presence flag.
+    /// Format 2 (format 1 is refused): the four UDE filters (`t`, `Δ̂_L`, `Δ̂_C`, `y_L`, `y_C`,
+    /// `a_L`, `a_C`, `c_L`, `c_C`, `a_X`, `a_Y`, and the rates of `a_X`, `a_Y`), then the
+    /// numerical differentiator (`t`, the last samples of `F_xd`, `ω_d`, `r_d`, their filtered
+    /// rates, the valid samples seen of each), then the cable-length estimate (`ℓ̂`, `t`, the
+    /// last plausible sample's `t`, the plausible time), each after a presence flag.
     fn save_state(&self) -> Vec<u8> {
-        let mut w = StateWriter::new(self.name(), 1);
+        let mut w = StateWriter::new(self.name(), STATE_VERSION);
         match &self.filters {
             None => w.u8(0),
             Some(f) => {
@@ -945,11 +1024,20 @@ impl Controller for UdeController {
                 }
             }
         }
+        match &self.cable_length {
+            None => w.u8(0),
+            Some(e) => {
+                w.u8(1);
+                for v in [e.ell, e.t, e.last_plausible_t, e.plausible_s] {
+                    w.f64(v);
+                }
+            }
+        }
         w.finish()
     }
 
     fn restore_state(&mut self, bytes: &[u8]) -> Result<(), String> {
-        let mut r = StateReader::new(bytes, self.name(), 1)?;
+        let mut r = StateReader::new(bytes, self.name(), STATE_VERSION)?;
         let filters = if r.flag("UDE filters")? {
             Some(UdeFilters {
                 t: r.f64()?,
@@ -979,8 +1067,18 @@ impl Controller for UdeController {
         } else {
             None
         };
+        let cable_length = if r.flag("cable-length estimate")? {
+            Some(CableLengthEstimate {
+                ell: r.f64()?,
+                t: r.f64()?,
+                last_plausible_t: r.f64()?,
+                plausible_s: r.f64()?,
+            })
+        } else {
+            None
+        };
         r.finish()?;
-        (self.filters, self.numerical) = (filters, numerical);
+        (self.filters, self.numerical, self.cable_length) = (filters, numerical, cable_length);
         Ok(())
     }
 

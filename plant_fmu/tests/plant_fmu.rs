@@ -120,7 +120,7 @@ fn fly_fmu(s: &Scenario, kind: PlantKind, seconds: f64) -> Vec<Vector3<f64>> {
         "{}",
         inst.log_text()
     );
-    let mut ctl: Box<dyn Controller> = s.controller.build();
+    let mut ctl: Box<dyn Controller> = s.law_spec().build();
     let traj = s.trajectory.build();
     let h = s.control_period_s;
     let steps = (seconds / h).round() as usize;
