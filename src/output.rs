@@ -58,6 +58,9 @@ pub mod col {
     /// The cable length the law used, and whether it is the measured one (1) or the told (0).
     pub const ELL: &str = "ell_in_use_m";
     pub const ELL_MEASURED: &str = "ell_measured";
+    /// The load mass the law used, and the excitation its estimate saw.
+    pub const M_L: &str = "m_l_in_use_kg";
+    pub const MASS_EXCITATION: &str = "mass_excitation_m2_s4";
     pub const E_R: Vec3 = v("e_r", "1");
     // the geometric law's terms
     pub const LOAD_FORCE_A: Vec3 = v("load_force_a", "n");
@@ -127,6 +130,10 @@ pub fn columns(law: &LawTerms) -> Vec<Column> {
             c.push(scalar(col::ELL, |s| ude(s, |u| u.ell)));
             c.push(scalar(col::ELL_MEASURED, |s| {
                 ude(s, |u| u.ell_measured as u8 as f64)
+            }));
+            c.push(scalar(col::M_L, |s| ude(s, |u| u.m_l)));
+            c.push(scalar(col::MASS_EXCITATION, |s| {
+                ude(s, |u| u.mass_excitation)
             }));
         }
         LawTerms::Geometric(_) => {

@@ -447,7 +447,8 @@ impl Scenario {
 
     /// The controller's spec with what it is declared to fly with filled in where the scenario
     /// leaves it open (`null`): the control period is the scenario's, the actuator lag its rigid
-    /// plant's motor time constant (0 on the analytic plant, which has no motors).
+    /// plant's motor time constant (0 on the analytic plant, which has no motors), the velocity
+    /// filter its motion-capture loop's (none without motion capture).
     pub fn law_spec(&self) -> LawSpec {
         let mut spec = self.controller.clone();
         let o = &mut spec.options;
@@ -456,6 +457,12 @@ impl Scenario {
             PlantKind::Analytic => 0.0,
             PlantKind::Mujoco | PlantKind::Rigid => self.plant.airframe.motor_time_constant,
         });
+        o.velocity_cutoff_hz
+            .get_or_insert(if self.sensing.motion_capture {
+                self.sensing.velocity_cutoff_hz
+            } else {
+                0.0
+            });
         spec
     }
 

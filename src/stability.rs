@@ -13,7 +13,8 @@
 //! - the **motion-capture loop's memory** (12, when it is on): the previous sample's positions
 //!   and filtered velocities (its noise is set to zero here);
 //! - the **controller's memory**: the UDE law's filter states ([`UdeFilters`], 36 numbers)
-//!   as of the previous update, and the measured cable length `ℓ̂` where the law measures it.
+//!   as of the previous update, and the measured cable length `ℓ̂` where the law measures it
+//!   (the load-mass estimate holds about a hover: it is linearised as the told mass).
 //!
 //! [`ClosedLoopMap::step`] is the map `x_k → x_{k+1}` over one control period. Its fixed point (a
 //! hover, found by Newton's method from the ideal hover, so a tether offset or wrong parameters
@@ -86,7 +87,12 @@ impl ClosedLoopMap {
         sensing.position_noise_m = 0.0;
         sensing.attitude_noise_rad = 0.0;
         let p_d = s.trajectory.build().sample(0.0).p[0];
-        let params = s.law_spec().ude_params();
+        let mut params = s.law_spec().ude_params();
+        // About a hover the reference's acceleration is constant, so the load-mass estimate's
+        // instrument is zero and the estimate holds: the law flies with `m̂_L` as if told it,
+        // and its filters feed nothing back. Linearised as told (its held value would only add
+        // eigenvalues at exactly 1).
+        params.options.load_mass = controller::LoadMassSource::Told;
         let n_star = -e3();
         Ok(ClosedLoopMap {
             vehicle: s.plant.vehicle(),

@@ -34,7 +34,7 @@ pub use geometric::{GeometricController, GeometricGains, GeometricParams};
 pub use law::{LawKind, LawSpec};
 pub use params::{
     CableFeedforward, CableLengthSource, DerivativeModel, GainSchedule, Gains, LawOptions,
-    ModelParams, UdeParams,
+    LoadMassSource, ModelParams, UdeParams,
 };
 pub use trajectory::{Trajectory, TrajectoryPoint};
 pub use trajectory_spec::{TrajectoryKind, TrajectorySpec};

@@ -360,6 +360,38 @@ impl Choice for CableLengthSource {
 }
 choice_conversions!(CableLengthSource);
 
+/// Which load mass the law uses (docs/control-law.md §10).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum LoadMassSource {
+    /// Estimated online from the measured motion and the delivered thrust
+    /// (`controller::estimators::LoadMassEstimate`), from the told `model.m_l`. Default.
+    #[default]
+    Estimated,
+    /// The told `model.m_l` throughout.
+    Told,
+}
+
+impl Choice for LoadMassSource {
+    const WHAT: &'static str = "load mass source";
+    const ALL: &'static [Self] = &[LoadMassSource::Estimated, LoadMassSource::Told];
+    fn name(self) -> &'static str {
+        match self {
+            LoadMassSource::Estimated => "estimated",
+            LoadMassSource::Told => "told",
+        }
+    }
+    fn help(self) -> &'static str {
+        match self {
+            LoadMassSource::Estimated => {
+                "estimated online from the measured motion and the delivered thrust, from the told model.m_l"
+            }
+            LoadMassSource::Told => "the told model.m_l throughout",
+        }
+    }
+}
+choice_conversions!(LoadMassSource);
+
 /// Variants of the law that the paper's text leaves open or prints differently.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -374,6 +406,8 @@ pub struct LawOptions {
     pub gain_schedule: GainSchedule,
     /// Which cable length the law uses. Default `measured`.
     pub cable_length: CableLengthSource,
+    /// Which load mass the law uses. Default `estimated`.
+    pub load_mass: LoadMassSource,
     /// The control period `h` the law is declared to run at [s]. `null` (default): in a
     /// scenario, the scenario's `control_period_s`; elsewhere 0.
     pub control_period_s: Option<f64>,
@@ -381,6 +415,11 @@ pub struct LawOptions {
     /// constant). `null` (default): in a scenario, its rigid plant's
     /// `plant.airframe.motor_time_constant` (0 on the analytic plant); elsewhere 0.
     pub actuator_lag_s: Option<f64>,
+    /// The cut-off of the first-order low-pass through which the law's velocities are estimated
+    /// from positions differenced over one sample [Hz] (a motion-capture loop), or 0 for true
+    /// velocities; the load-mass estimate models it. `null` (default): in a scenario, its
+    /// `sensing.velocity_cutoff_hz` with motion capture on, else 0; elsewhere 0.
+    pub velocity_cutoff_hz: Option<f64>,
 }
 
 impl Default for LawOptions {
@@ -391,8 +430,10 @@ impl Default for LawOptions {
             numdiff_cutoff_hz: 5.0,
             gain_schedule: GainSchedule::ActuationDelay,
             cable_length: CableLengthSource::Measured,
+            load_mass: LoadMassSource::Estimated,
             control_period_s: None,
             actuator_lag_s: None,
+            velocity_cutoff_hz: None,
         }
     }
 }
@@ -427,6 +468,9 @@ impl LawOptions {
             if let Some(v) = v {
                 Bound::non_negative(10.0).check(name, "s", v)?;
             }
+        }
+        if let Some(v) = self.velocity_cutoff_hz {
+            Bound::non_negative(1e6).check("velocity_cutoff_hz", "Hz", v)?;
         }
         Ok(())
     }

@@ -144,6 +144,10 @@ pub struct UdeTerms {
     /// measured from the positions (else the told one).
     pub ell: f64,
     pub ell_measured: bool,
+    /// The load mass the law used [kg] (docs/control-law.md §10), and the excitation `|φ̃|²`
+    /// [(m/s²)²] its estimate saw (0 where the told mass is used).
+    pub m_l: f64,
+    pub mass_excitation: f64,
 }
 
 /// The geometric law's terms ([SLK13], `controller::geometric`). `q = -n` is its cable

@@ -19,11 +19,12 @@
 //! model, and this repeats until `r_d` is known to first order. Every coefficient carried is
 //! exact; none is estimated.
 
-use crate::estimators::CableLengthEstimate;
+use crate::estimators::{CableLengthEstimate, LoadMassEstimate, VelocitySource};
 use crate::jet::{Jet, VJet};
 use crate::math::{cable_state, e3, project_out, wrap_angle, yaw_of};
 use crate::params::{
-    CableFeedforward, CableLengthSource, DerivativeModel, Gains, ModelParams, UdeParams,
+    CableFeedforward, CableLengthSource, DerivativeModel, Gains, LoadMassSource, ModelParams,
+    UdeParams,
 };
 use crate::state::{StateReader, StateWriter};
 use crate::trajectory::TrajectoryPoint;
@@ -33,7 +34,7 @@ use crate::types::{
 };
 use nalgebra::{Matrix3, Vector3};
 
-/// Format of [`UdeController::save_state`]: 2 adds the cable-length estimate.
+/// Format of [`UdeController::save_state`]: 2 adds the cable-length and load-mass estimates.
 const STATE_VERSION: u32 = 2;
 
 /// Jets carry orders 0..=3 (`F⃛_xd` is the highest derivative the law needs).
@@ -384,6 +385,8 @@ pub struct UdeController {
     model: ModelParams,
     /// The cable length measured from the positions (`options.cable_length = measured`).
     cable_length: Option<CableLengthEstimate>,
+    /// The load mass estimated online (`options.load_mass = estimated`), from the first update.
+    load_mass: Option<LoadMassEstimate>,
     filters: Option<UdeFilters>,
     numerical: Option<NumericalDerivatives>,
 }
@@ -394,6 +397,7 @@ impl UdeController {
             gains: params.gains_in_use(),
             model: params.model,
             cable_length: None,
+            load_mass: None,
             params,
             filters: None,
             numerical: None,
@@ -414,13 +418,24 @@ impl UdeController {
         if let Some(e) = &self.cable_length {
             x.push(e.ell);
         }
+        if let Some(e) = &self.load_mass {
+            x.extend(e.to_vector());
+        }
         Some(x)
     }
 
     /// Numbers in [`UdeController::filter_vector`]: the filters', and `ℓ̂` where the cable
     /// length is measured.
     pub fn filter_vector_len(&self) -> usize {
-        UdeFilters::LEN + (self.params.options.cable_length == CableLengthSource::Measured) as usize
+        let o = &self.params.options;
+        UdeFilters::LEN
+            + (o.cable_length == CableLengthSource::Measured) as usize
+            + (o.load_mass == LoadMassSource::Estimated) as usize * LoadMassEstimate::LEN
+    }
+
+    /// The load-mass estimate, where the load mass is estimated and once updated.
+    pub fn load_mass(&self) -> Option<&LoadMassEstimate> {
+        self.load_mass.as_ref()
     }
 
     /// The cable-length estimate, where the cable length is measured and once updated.
@@ -438,12 +453,20 @@ impl UdeController {
                 self.filter_vector_len()
             ));
         }
-        self.cable_length = x.get(UdeFilters::LEN).map(|&ell| CableLengthEstimate {
-            ell,
-            t,
-            last_plausible_t: t,
-            plausible_s: f64::INFINITY,
-        });
+        let o = &self.params.options;
+        let mut rest = &x[UdeFilters::LEN..];
+        self.cable_length = None;
+        if o.cable_length == CableLengthSource::Measured {
+            self.cable_length = Some(CableLengthEstimate {
+                ell: rest[0],
+                t,
+                last_plausible_t: t,
+                plausible_s: f64::INFINITY,
+            });
+            rest = &rest[1..];
+        }
+        self.load_mass = (o.load_mass == LoadMassSource::Estimated)
+            .then(|| LoadMassEstimate::from_vector(t, rest));
         let v = |i: usize| Vector3::new(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
         self.filters = Some(UdeFilters {
             t,
@@ -937,6 +960,8 @@ impl UdeController {
                 // filled in by `update`, which knows where ℓ came from
                 ell: f64::NAN,
                 ell_measured: false,
+                m_l: f64::NAN,
+                mass_excitation: 0.0,
             }),
         }
     }
@@ -963,16 +988,41 @@ impl Controller for UdeController {
             ),
         };
         let (ell, ell_measured) = cable_length.map_or((told, false), |e| e.in_use(told));
+        // §10: the load mass the law uses now (estimated from the second update on)
+        let told_model = self.params.model;
+        let o = &self.params.options;
+        let tau_a = o.actuator_lag_s.unwrap_or(0.0);
+        let estimate_mass = o.load_mass == LoadMassSource::Estimated;
+        let velocities = match o.velocity_cutoff_hz {
+            Some(f) if f > 0.0 => VelocitySource::Differenced { cutoff_hz: f },
+            _ => VelocitySource::True,
+        };
+        let told3 = (told_model.g, told_model.m_q, told_model.m_l);
+        let load_mass = self
+            .load_mass
+            .filter(|_| estimate_mass)
+            .map(|e| e.advance(t, m, &reference.p[2], told3, tau_a, velocities));
+        let m_l = load_mass.map_or(told_model.m_l, |e| e.m_l);
         let previous_model = self.model;
         self.model = ModelParams {
             ell,
-            ..self.params.model
+            m_l,
+            ..told_model
         };
         match self.update_law(t, m, reference) {
             Ok(mut out) => {
                 self.cable_length = cable_length;
+                let thrust = out.command.thrust;
+                self.load_mass = estimate_mass.then(|| {
+                    let mut e =
+                        load_mass.unwrap_or_else(|| LoadMassEstimate::start(t, m_l, m, thrust));
+                    e.hold_thrust(thrust);
+                    e
+                });
                 if let LawTerms::Ude(u) = &mut out.diagnostics.law {
                     (u.ell, u.ell_measured) = (ell, ell_measured);
+                    u.m_l = m_l;
+                    u.mass_excitation = load_mass.map_or(0.0, |e| e.excitation);
                 }
                 Ok(out)
             }
@@ -987,6 +1037,7 @@ impl Controller for UdeController {
         self.filters = None;
         self.numerical = None;
         self.cable_length = None;
+        self.load_mass = None;
         self.model = self.params.model;
     }
 
@@ -998,7 +1049,8 @@ impl Controller for UdeController {
     /// `a_L`, `a_C`, `c_L`, `c_C`, `a_X`, `a_Y`, and the rates of `a_X`, `a_Y`), then the
     /// numerical differentiator (`t`, the last samples of `F_xd`, `ω_d`, `r_d`, their filtered
     /// rates, the valid samples seen of each), then the cable-length estimate (`ℓ̂`, `t`, the
-    /// last plausible sample's `t`, the plausible time), each after a presence flag.
+    /// last plausible sample's `t`, the plausible time), then the load-mass estimate (`t`, then
+    /// `LoadMassEstimate::to_vector`), each after a presence flag.
     fn save_state(&self) -> Vec<u8> {
         let mut w = StateWriter::new(self.name(), STATE_VERSION);
         match &self.filters {
@@ -1029,6 +1081,16 @@ impl Controller for UdeController {
             Some(e) => {
                 w.u8(1);
                 for v in [e.ell, e.t, e.last_plausible_t, e.plausible_s] {
+                    w.f64(v);
+                }
+            }
+        }
+        match &self.load_mass {
+            None => w.u8(0),
+            Some(e) => {
+                w.u8(1);
+                w.f64(e.t);
+                for v in e.to_vector() {
                     w.f64(v);
                 }
             }
@@ -1077,8 +1139,19 @@ impl Controller for UdeController {
         } else {
             None
         };
+        let load_mass = if r.flag("load-mass estimate")? {
+            let t = r.f64()?;
+            let mut x = [0.0; LoadMassEstimate::LEN];
+            for v in x.iter_mut() {
+                *v = r.f64()?;
+            }
+            Some(LoadMassEstimate::from_vector(t, &x))
+        } else {
+            None
+        };
         r.finish()?;
-        (self.filters, self.numerical, self.cable_length) = (filters, numerical, cable_length);
+        (self.filters, self.numerical) = (filters, numerical);
+        (self.cable_length, self.load_mass) = (cable_length, load_mass);
         Ok(())
     }
 

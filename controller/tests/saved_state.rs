@@ -71,13 +71,14 @@ fn another_laws_state_another_version_or_a_truncated_state_is_refused_and_change
     let geometric = LawSpec::of(LawKind::Geometric).build().save_state();
     let e = ude.restore_state(&geometric).unwrap_err();
     assert!(e.contains("'geometric' law, not of 'ude'"), "{e}");
-    // the version follows the law's name
-    let mut v2 = before.clone();
+    // the version follows the law's name; a state of format 1 (before the cable-length and
+    // load-mass estimates) is refused by name
+    let mut v1 = before.clone();
     let at = 4 + "ude".len();
-    v2[at..at + 4].copy_from_slice(&2u32.to_le_bytes());
-    let e = ude.restore_state(&v2).unwrap_err();
+    v1[at..at + 4].copy_from_slice(&1u32.to_le_bytes());
+    let e = ude.restore_state(&v1).unwrap_err();
     assert!(
-        e.contains("format version 2; this build reads only version 1"),
+        e.contains("format version 1; this build reads only version 2"),
         "{e}"
     );
     let e = ude.restore_state(&before[..before.len() - 3]).unwrap_err();
