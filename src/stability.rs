@@ -264,15 +264,29 @@ impl ClosedLoopMap {
         jacobian(|x| self.step(x), x, DIFF_STEP)
     }
 
+    /// `Φ(x) - x`, and its largest magnitude (infinite where the law refuses `x`).
+    fn residual(&self, x: &[f64]) -> (DVector<f64>, f64) {
+        match self.step(x) {
+            Ok(fx) => {
+                let r = DVector::from_iterator(x.len(), fx.iter().zip(x).map(|(a, b)| a - b));
+                let m = r.amax();
+                (r, if m.is_finite() { m } else { f64::INFINITY })
+            }
+            Err(_) => (DVector::zeros(x.len()), f64::INFINITY),
+        }
+    }
+
     /// The hover the loop holds: the fixed point of [`ClosedLoopMap::step`] by Newton's method
-    /// from the ideal hover. Returns it and the residual `‖Φ(x) - x‖∞`.
+    /// from the ideal hover, each step halved until the residual falls (a wrong mass puts the
+    /// estimates' equilibrium far from the ideal hover's). Returns it and the residual
+    /// `‖Φ(x) - x‖∞`.
     pub fn fixed_point(&self) -> Result<(Vec<f64>, f64), String> {
         let mut x = self.ideal_hover()?;
-        let mut residual = f64::INFINITY;
-        for _ in 0..20 {
-            let fx = self.step(&x)?;
-            let r = DVector::from_iterator(x.len(), fx.iter().zip(&x).map(|(a, b)| a - b));
-            residual = r.amax();
+        let (mut r, mut residual) = self.residual(&x);
+        if !residual.is_finite() {
+            return Err("the law is undefined at the ideal hover".into());
+        }
+        for _ in 0..40 {
             if residual < 1e-12 {
                 break;
             }
@@ -281,8 +295,18 @@ impl ClosedLoopMap {
                 .lu()
                 .solve(&r)
                 .ok_or("the linearised loop has an eigenvalue at 1: no isolated hover")?;
-            for (xi, d) in x.iter_mut().zip(dx.iter()) {
-                *xi -= d;
+            let mut step = 1.0;
+            loop {
+                let trial: Vec<f64> = x.iter().zip(dx.iter()).map(|(a, d)| a - d * step).collect();
+                let (r_trial, res_trial) = self.residual(&trial);
+                if res_trial < residual || step < 1e-3 {
+                    (x, r, residual) = (trial, r_trial, res_trial);
+                    break;
+                }
+                step /= 2.0;
+            }
+            if !residual.is_finite() {
+                return Err("no hover found: Newton's method left the law's domain".into());
             }
         }
         Ok((x, residual))

@@ -58,18 +58,30 @@ fn geometric_steady_error_under_a_wrong_load_mass_is_the_mass_error_over_k_x() {
     assert!(ude.last().unwrap().load_error < 1e-4);
 }
 
-/// An uncertain load mass (docs/control-law.md §4.3): told 0.03 kg, the law with the disturbance-free
-/// derivative model at the paper's bandwidth (`k_L = k_C = 10`) diverges on the
-/// disturbance-free Lissajous with a true 0.075 kg and flies at half the bandwidth; the
-/// disturbance-aware model (the default) flies at the paper's bandwidth up to a load five times
-/// heavier than believed.
+/// An uncertain load mass (docs/control-law.md §4.3), the law flying with the told mass
+/// (`options.load_mass = told`): told 0.03 kg, the law with the disturbance-free derivative
+/// model at the paper's bandwidth (`k_L = k_C = 10`) diverges on the disturbance-free Lissajous
+/// with a true 0.075 kg and flies at half the bandwidth; the disturbance-aware model flies at the
+/// paper's bandwidth up to a load five times heavier than believed. With the load mass estimated
+/// (the default, §10) even the disturbance-free model flies the 0.075 kg load.
 #[test]
 fn the_disturbance_aware_model_tolerates_a_load_five_times_heavier_than_believed() {
     let told = "controller.model.m_l=0.03";
     let free = "controller.kind=\"ude-disturbance-free\"";
-    let (free_10, _) = run(
+    let (estimated, _) = run(
         "sim-lissajous-nodist",
         &[told, free, "plant.model.m_l=0.075"],
+    );
+    assert!(
+        !estimated.diverged && estimated.mean_load_error_m < 1e-3,
+        "with the mass estimated: {:?} {} m",
+        estimated.divergence_reason,
+        estimated.mean_load_error_m
+    );
+    let fixed_mass = "controller.options.load_mass=\"told\"";
+    let (free_10, _) = run(
+        "sim-lissajous-nodist",
+        &[told, fixed_mass, free, "plant.model.m_l=0.075"],
     );
     assert!(
         free_10.diverged,
@@ -78,6 +90,7 @@ fn the_disturbance_aware_model_tolerates_a_load_five_times_heavier_than_believed
     );
     let slow = [
         told,
+        fixed_mass,
         free,
         "plant.model.m_l=0.075",
         "controller.gains.k_l=5",
@@ -93,7 +106,7 @@ fn the_disturbance_aware_model_tolerates_a_load_five_times_heavier_than_believed
     for (true_m_l, bound) in [("0.075", 0.015), ("0.15", 0.04)] {
         let (aware, _) = run(
             "sim-lissajous-nodist",
-            &[told, &format!("plant.model.m_l={true_m_l}")],
+            &[told, fixed_mass, &format!("plant.model.m_l={true_m_l}")],
         );
         assert!(
             !aware.diverged,

@@ -240,11 +240,14 @@ impl LoadMassEstimate {
         let z = seen_force - ((m.quad_velocity - self.v_q) / h - ge3) * m_q;
         let phi = (m.load_velocity - self.v_l) / h - ge3;
         let psi = reference_acceleration - ge3;
-        // H, then the slow means out
+        // H (started at the first period's values), then the slow means out
+        if self.warmup_s >= MASS_WARMUP_S {
+            (e.z_f, e.phi_f, e.psi_f) = (z, phi, psi);
+        }
         let a = -(-MASS_FILTER_RAD_S * h).exp_m1();
-        e.z_f += (z - self.z_f) * a;
-        e.phi_f += (phi - self.phi_f) * a;
-        e.psi_f += (psi - self.psi_f) * a;
+        e.z_f += (z - e.z_f) * a;
+        e.phi_f += (phi - e.phi_f) * a;
+        e.psi_f += (psi - e.psi_f) * a;
         if self.warmup_s > 0.0 {
             (e.z_mean, e.phi_mean, e.psi_mean) = (e.z_f, e.phi_f, e.psi_f);
             e.warmup_s = (self.warmup_s - h).max(0.0);
