@@ -45,6 +45,9 @@ use serde::Serialize;
 const PLANT_LEN: usize = 20;
 /// Numbers of the motion-capture loop's memory.
 const SENSOR_LEN: usize = 12;
+/// How long the loop is flown toward its hover where Newton's method does not find it from the
+/// ideal one [s].
+const FLY_TOWARD_S: f64 = 30.0;
 /// Central-difference step on every coordinate (m, m/s, rad, rad/s, N, m/s², rad/s²).
 const DIFF_STEP: f64 = 1e-6;
 
@@ -281,7 +284,27 @@ impl ClosedLoopMap {
     /// estimates' equilibrium far from the ideal hover's). Returns it and the residual
     /// `‖Φ(x) - x‖∞`.
     pub fn fixed_point(&self) -> Result<(Vec<f64>, f64), String> {
-        let mut x = self.ideal_hover()?;
+        let start = self.ideal_hover()?;
+        self.newton(start.clone()).or_else(|e| {
+            // Newton's method did not find it from the ideal hover: fly the loop toward it
+            // first (a stable loop converges to its hover), from the closest iterate
+            let mut x = start;
+            let mut best = (x.clone(), self.residual(&x).1);
+            for _ in 0..(FLY_TOWARD_S / self.period).round() as usize {
+                x = self.step(&x).map_err(|_| e.clone())?;
+                let res = self.residual(&x).1;
+                if res < best.1 {
+                    best = (x.clone(), res);
+                } else if !(res < 10.0) {
+                    break; // flown away: an unstable loop
+                }
+            }
+            self.newton(best.0)
+        })
+    }
+
+    /// Newton's method from `x`, see [`ClosedLoopMap::fixed_point`].
+    fn newton(&self, mut x: Vec<f64>) -> Result<(Vec<f64>, f64), String> {
         let (mut r, mut residual) = self.residual(&x);
         if !residual.is_finite() {
             return Err("the law is undefined at the ideal hover".into());
