@@ -63,21 +63,23 @@ fn geometric_steady_error_under_a_wrong_load_mass_is_the_mass_error_over_k_x() {
 /// model at the paper's bandwidth (`k_L = k_C = 10`) diverges on the disturbance-free Lissajous
 /// with a true 0.075 kg and flies at half the bandwidth; the disturbance-aware model flies at the
 /// paper's bandwidth up to a load five times heavier than believed. With the load mass estimated
-/// (the default, §10) even the disturbance-free model flies the 0.075 kg load.
+/// (the default, §10) the default law flies both loads to under 1 mm.
 #[test]
 fn the_disturbance_aware_model_tolerates_a_load_five_times_heavier_than_believed() {
     let told = "controller.model.m_l=0.03";
     let free = "controller.kind=\"ude-disturbance-free\"";
-    let (estimated, _) = run(
-        "sim-lissajous-nodist",
-        &[told, free, "plant.model.m_l=0.075"],
-    );
-    assert!(
-        !estimated.diverged && estimated.mean_load_error_m < 1e-3,
-        "with the mass estimated: {:?} {} m",
-        estimated.divergence_reason,
-        estimated.mean_load_error_m
-    );
+    for (true_m_l, bound) in [("0.075", 1e-3), ("0.15", 1e-3)] {
+        let (estimated, _) = run(
+            "sim-lissajous-nodist",
+            &[told, &format!("plant.model.m_l={true_m_l}")],
+        );
+        assert!(
+            !estimated.diverged && estimated.mean_load_error_m < bound,
+            "with the mass estimated, true {true_m_l} kg: {:?} {} m",
+            estimated.divergence_reason,
+            estimated.mean_load_error_m
+        );
+    }
     let fixed_mass = "controller.options.load_mass=\"told\"";
     let (free_10, _) = run(
         "sim-lissajous-nodist",
