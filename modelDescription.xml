@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QslsUdeController" guid="{6a0ea8a6-14e5-224d-53c2-c579eada3ce0}" description="UDE-based robust controller for a quadrotor with a cable-slung load: measured load and quadrotor states in, thrust and body-rate command out" generationTool="qsls-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="QslsUdeController" guid="{b45df3aa-edc2-21a5-3dc2-bbddb7c313a2}" description="UDE-based robust controller for a quadrotor with a cable-slung load: measured load and quadrotor states in, thrust and body-rate command out" generationTool="qsls-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="QslsUdeController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -49,6 +49,24 @@
         <Item name="paper-nominal" value="1" description="the paper's nominal definition (unstable, for comparison)"/>
         <Item name="numerical" value="2" description="backward differences low-passed at options.numdiff_cutoff_hz (the ude-numdiff baseline)"/>
         <Item name="disturbance-free" value="3" description="exact derivatives along the disturbance-free closed-loop model"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="GainSchedule">
+      <Enumeration>
+        <Item name="actuation-delay" value="0" description="every gain scaled by min(1, tau_ref/(h/2 + tau_a)) from the declared control period and actuator lag"/>
+        <Item name="fixed" value="1" description="the gains as given"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="CableLengthSource">
+      <Enumeration>
+        <Item name="measured" value="0" description="the filtered distance between the measured positions, the told length as start and fallback"/>
+        <Item name="told" value="1" description="the told model.ell throughout"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="LoadMassSource">
+      <Enumeration>
+        <Item name="estimated" value="0" description="estimated online from the measured motion and the delivered thrust, from the told model.m_l"/>
+        <Item name="told" value="1" description="the told model.m_l throughout"/>
       </Enumeration>
     </SimpleType>
     <SimpleType name="CableFeedforward">
@@ -236,115 +254,139 @@
     <!-- index 53 --><ScalarVariable name="diagnostics.max_feasibility_p" valueReference="52" causality="output" variability="discrete" initial="calculated" description="Largest P(t) of Definition 1 over the reference so far (believed parameters; must stay &lt; 1)">
       <Real/>
     </ScalarVariable>
-    <!-- index 54 --><ScalarVariable name="diagnostics.samples" valueReference="53" causality="output" variability="discrete" initial="calculated" description="Control updates performed">
+    <!-- index 54 --><ScalarVariable name="estimate.m_l" valueReference="53" causality="output" variability="discrete" initial="calculated" description="Load mass the law used: estimated online with options.load_mass = estimated (docs/control-law.md section 10), else the told model.m_l">
+      <Real unit="kg"/>
+    </ScalarVariable>
+    <!-- index 55 --><ScalarVariable name="estimate.ell" valueReference="54" causality="output" variability="discrete" initial="calculated" description="Cable length the law used: measured from the positions with options.cable_length = measured (docs/control-law.md section 9), else the told model.ell">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 56 --><ScalarVariable name="estimate.ell_measured" valueReference="55" causality="output" variability="discrete" initial="calculated" description="1 when estimate.ell is the measured cable length, 0 when it is the told one">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 57 --><ScalarVariable name="diagnostics.samples" valueReference="56" causality="output" variability="discrete" initial="calculated" description="Control updates performed">
       <Integer/>
     </ScalarVariable>
-    <!-- index 55 --><ScalarVariable name="diagnostics.held_samples" valueReference="54" causality="output" variability="discrete" initial="calculated" description="Control samples that held the previous command because the inputs were not a measurement (control.invalid_input = hold)">
+    <!-- index 58 --><ScalarVariable name="diagnostics.held_samples" valueReference="57" causality="output" variability="discrete" initial="calculated" description="Control samples that held the previous command because the inputs were not a measurement (control.invalid_input = hold)">
       <Integer/>
     </ScalarVariable>
-    <!-- index 56 --><ScalarVariable name="model.m_q" valueReference="55" causality="parameter" variability="fixed" initial="exact" description="Quadrotor mass m_Q the controller believes">
+    <!-- index 59 --><ScalarVariable name="model.m_q" valueReference="58" causality="parameter" variability="fixed" initial="exact" description="Quadrotor mass m_Q the controller believes">
       <Real unit="kg" start="0.21" min="0.0" max="1000.0"/>
     </ScalarVariable>
-    <!-- index 57 --><ScalarVariable name="model.m_l" valueReference="56" causality="parameter" variability="fixed" initial="exact" description="Load mass m_L the controller believes">
+    <!-- index 60 --><ScalarVariable name="model.m_l" valueReference="59" causality="parameter" variability="fixed" initial="exact" description="Load mass m_L the controller believes">
       <Real unit="kg" start="0.05" min="0.0" max="1000.0"/>
     </ScalarVariable>
-    <!-- index 58 --><ScalarVariable name="model.ell" valueReference="57" causality="parameter" variability="fixed" initial="exact" description="Cable length l the controller believes">
+    <!-- index 61 --><ScalarVariable name="model.ell" valueReference="60" causality="parameter" variability="fixed" initial="exact" description="Cable length l the controller believes">
       <Real unit="m" start="0.6" min="0.0" max="100.0"/>
     </ScalarVariable>
-    <!-- index 59 --><ScalarVariable name="model.g" valueReference="58" causality="parameter" variability="fixed" initial="exact" description="Gravitational acceleration g (along +e3, down) the controller believes">
+    <!-- index 62 --><ScalarVariable name="model.g" valueReference="61" causality="parameter" variability="fixed" initial="exact" description="Gravitational acceleration g (along +e3, down) the controller believes">
       <Real unit="m/s2" start="9.81" min="0.0" max="100.0"/>
     </ScalarVariable>
-    <!-- index 60 --><ScalarVariable name="gains.k_p" valueReference="59" causality="parameter" variability="tunable" initial="exact" description="Position gain k_p in e = k_p e_p + e_v">
+    <!-- index 63 --><ScalarVariable name="gains.k_p" valueReference="62" causality="parameter" variability="tunable" initial="exact" description="Position gain k_p in e = k_p e_p + e_v">
       <Real unit="1/s" start="1.0" min="0.0" max="10000.0"/>
     </ScalarVariable>
-    <!-- index 61 --><ScalarVariable name="gains.k_2" valueReference="60" causality="parameter" variability="tunable" initial="exact" description="Coupling error gain k_2, eq (13)">
+    <!-- index 64 --><ScalarVariable name="gains.k_2" valueReference="63" causality="parameter" variability="tunable" initial="exact" description="Coupling error gain k_2, eq (13)">
       <Real unit="1/s" start="1.0" min="0.0" max="10000.0"/>
     </ScalarVariable>
-    <!-- index 62 --><ScalarVariable name="gains.k_n" valueReference="61" causality="parameter" variability="tunable" initial="exact" description="Cable direction gain k_n">
+    <!-- index 65 --><ScalarVariable name="gains.k_n" valueReference="64" causality="parameter" variability="tunable" initial="exact" description="Cable direction gain k_n">
       <Real unit="1/s" start="2.0" min="0.0" max="10000.0"/>
     </ScalarVariable>
-    <!-- index 63 --><ScalarVariable name="gains.k_omega" valueReference="62" causality="parameter" variability="tunable" initial="exact" description="Cable rate gain k_omega">
+    <!-- index 66 --><ScalarVariable name="gains.k_omega" valueReference="65" causality="parameter" variability="tunable" initial="exact" description="Cable rate gain k_omega">
       <Real unit="1/s" start="2.0" min="0.0" max="10000.0"/>
     </ScalarVariable>
-    <!-- index 64 --><ScalarVariable name="gains.k_psi" valueReference="63" causality="parameter" variability="tunable" initial="exact" description="Yaw gain k_psi, eq (21)">
+    <!-- index 67 --><ScalarVariable name="gains.k_psi" valueReference="66" causality="parameter" variability="tunable" initial="exact" description="Yaw gain k_psi, eq (21)">
       <Real unit="1/s" start="2.0" min="0.0" max="10000.0"/>
     </ScalarVariable>
-    <!-- index 65 --><ScalarVariable name="gains.k_omega_q" valueReference="64" causality="parameter" variability="tunable" initial="exact" description="Thrust direction gain k_omegaQ, eq (21)">
+    <!-- index 68 --><ScalarVariable name="gains.k_omega_q" valueReference="67" causality="parameter" variability="tunable" initial="exact" description="Thrust direction gain k_omegaQ, eq (21)">
       <Real unit="1/s" start="4.0" min="0.0" max="10000.0"/>
     </ScalarVariable>
-    <!-- index 66 --><ScalarVariable name="gains.k_l" valueReference="65" causality="parameter" variability="tunable" initial="exact" description="Load UDE bandwidth k_L, eq (14) (0 turns it off)">
+    <!-- index 69 --><ScalarVariable name="gains.k_l" valueReference="68" causality="parameter" variability="tunable" initial="exact" description="Load UDE bandwidth k_L, eq (14) (0 turns it off)">
       <Real unit="1/s" start="10.0" min="0.0" max="10000.0"/>
     </ScalarVariable>
-    <!-- index 67 --><ScalarVariable name="gains.k_c" valueReference="66" causality="parameter" variability="tunable" initial="exact" description="Cable UDE bandwidth k_C (0 turns it off)">
+    <!-- index 70 --><ScalarVariable name="gains.k_c" valueReference="69" causality="parameter" variability="tunable" initial="exact" description="Cable UDE bandwidth k_C (0 turns it off)">
       <Real unit="1/s" start="10.0" min="0.0" max="10000.0"/>
     </ScalarVariable>
-    <!-- index 68 --><ScalarVariable name="gains.k_x" valueReference="67" causality="parameter" variability="tunable" initial="exact" description="Bandwidth k_X of the filter for the disturbance-aware model's load constant c_L (docs/control-law.md)">
+    <!-- index 71 --><ScalarVariable name="gains.k_x" valueReference="70" causality="parameter" variability="tunable" initial="exact" description="Bandwidth k_X of the filter for the disturbance-aware model's load constant c_L (docs/control-law.md)">
       <Real unit="1/s" start="10.0" min="0.0" max="10000.0"/>
     </ScalarVariable>
-    <!-- index 69 --><ScalarVariable name="gains.k_y" valueReference="68" causality="parameter" variability="tunable" initial="exact" description="Bandwidth k_Y of the filter for the disturbance-aware model's cable constant c_C (docs/control-law.md)">
+    <!-- index 72 --><ScalarVariable name="gains.k_y" valueReference="71" causality="parameter" variability="tunable" initial="exact" description="Bandwidth k_Y of the filter for the disturbance-aware model's cable constant c_C (docs/control-law.md)">
       <Real unit="1/s" start="10.0" min="0.0" max="10000.0"/>
     </ScalarVariable>
-    <!-- index 70 --><ScalarVariable name="reference.yaw" valueReference="69" causality="parameter" variability="tunable" initial="exact" description="Desired yaw psi_d">
+    <!-- index 73 --><ScalarVariable name="reference.yaw" valueReference="72" causality="parameter" variability="tunable" initial="exact" description="Desired yaw psi_d">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
-    <!-- index 71 --><ScalarVariable name="control.period" valueReference="70" causality="parameter" variability="fixed" initial="exact" description="Control period: the law is sampled on the grid startTime + k*period inside each doStep">
+    <!-- index 74 --><ScalarVariable name="control.period" valueReference="73" causality="parameter" variability="fixed" initial="exact" description="Control period: the law is sampled on the grid startTime + k*period inside each doStep">
       <Real unit="s" start="0.001" min="0.0" max="1000.0"/>
     </ScalarVariable>
-    <!-- index 72 --><ScalarVariable name="control.invalid_input" valueReference="71" causality="parameter" variability="fixed" initial="exact" description="What a sample does with inputs that are no measurement (a zero quaternion, the load at the quadrotor): 0 error, 1 hold">
+    <!-- index 75 --><ScalarVariable name="control.invalid_input" valueReference="74" causality="parameter" variability="fixed" initial="exact" description="What a sample does with inputs that are no measurement (a zero quaternion, the load at the quadrotor): 0 error, 1 hold">
       <Enumeration declaredType="InvalidInput" start="0"/>
     </ScalarVariable>
-    <!-- index 73 --><ScalarVariable name="reference.source" valueReference="72" causality="parameter" variability="fixed" initial="exact" description="Where the load reference comes from: 0 builtin, 1 inputs">
+    <!-- index 76 --><ScalarVariable name="reference.source" valueReference="75" causality="parameter" variability="fixed" initial="exact" description="Where the load reference comes from: 0 builtin, 1 inputs">
       <Enumeration declaredType="ReferenceSource" start="0"/>
     </ScalarVariable>
-    <!-- index 74 --><ScalarVariable name="trajectory.kind" valueReference="73" causality="parameter" variability="fixed" initial="exact" description="Built-in trajectory: 0 hover, 1 line, 2 lissajous, 3 figure-eight">
+    <!-- index 77 --><ScalarVariable name="trajectory.kind" valueReference="76" causality="parameter" variability="fixed" initial="exact" description="Built-in trajectory: 0 hover, 1 line, 2 lissajous, 3 figure-eight">
       <Enumeration declaredType="TrajectoryKind" start="2"/>
     </ScalarVariable>
-    <!-- index 75 --><ScalarVariable name="trajectory.speed" valueReference="74" causality="parameter" variability="fixed" initial="exact" description="Speed v_d along the Lissajous or Sec. VII-B4 curve">
+    <!-- index 78 --><ScalarVariable name="trajectory.speed" valueReference="77" causality="parameter" variability="fixed" initial="exact" description="Speed v_d along the Lissajous or Sec. VII-B4 curve">
       <Real unit="m/s" start="0.5" min="0.0"/>
     </ScalarVariable>
-    <!-- index 76 --><ScalarVariable name="trajectory.offset[1]" valueReference="75" causality="parameter" variability="fixed" initial="exact" description="Trajectory offset (hover point, line start), inertial frame, e3 down, component 1">
+    <!-- index 79 --><ScalarVariable name="trajectory.offset[1]" valueReference="78" causality="parameter" variability="fixed" initial="exact" description="Trajectory offset (hover point, line start), inertial frame, e3 down, component 1">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 77 --><ScalarVariable name="trajectory.offset[2]" valueReference="76" causality="parameter" variability="fixed" initial="exact" description="Trajectory offset (hover point, line start), inertial frame, e3 down, component 2">
+    <!-- index 80 --><ScalarVariable name="trajectory.offset[2]" valueReference="79" causality="parameter" variability="fixed" initial="exact" description="Trajectory offset (hover point, line start), inertial frame, e3 down, component 2">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 78 --><ScalarVariable name="trajectory.offset[3]" valueReference="77" causality="parameter" variability="fixed" initial="exact" description="Trajectory offset (hover point, line start), inertial frame, e3 down, component 3">
+    <!-- index 81 --><ScalarVariable name="trajectory.offset[3]" valueReference="80" causality="parameter" variability="fixed" initial="exact" description="Trajectory offset (hover point, line start), inertial frame, e3 down, component 3">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 79 --><ScalarVariable name="trajectory.velocity[1]" valueReference="78" causality="parameter" variability="fixed" initial="exact" description="Line velocity, inertial frame, e3 down, component 1">
+    <!-- index 82 --><ScalarVariable name="trajectory.velocity[1]" valueReference="81" causality="parameter" variability="fixed" initial="exact" description="Line velocity, inertial frame, e3 down, component 1">
       <Real unit="m/s" start="0.0"/>
     </ScalarVariable>
-    <!-- index 80 --><ScalarVariable name="trajectory.velocity[2]" valueReference="79" causality="parameter" variability="fixed" initial="exact" description="Line velocity, inertial frame, e3 down, component 2">
+    <!-- index 83 --><ScalarVariable name="trajectory.velocity[2]" valueReference="82" causality="parameter" variability="fixed" initial="exact" description="Line velocity, inertial frame, e3 down, component 2">
       <Real unit="m/s" start="1.0"/>
     </ScalarVariable>
-    <!-- index 81 --><ScalarVariable name="trajectory.velocity[3]" valueReference="80" causality="parameter" variability="fixed" initial="exact" description="Line velocity, inertial frame, e3 down, component 3">
+    <!-- index 84 --><ScalarVariable name="trajectory.velocity[3]" valueReference="83" causality="parameter" variability="fixed" initial="exact" description="Line velocity, inertial frame, e3 down, component 3">
       <Real unit="m/s" start="0.0"/>
     </ScalarVariable>
-    <!-- index 82 --><ScalarVariable name="options.derivatives" valueReference="81" causality="parameter" variability="fixed" initial="exact" description="Along which model the ude law differentiates its signals: 0 disturbance-aware, 1 paper-nominal, 2 numerical, 3 disturbance-free">
+    <!-- index 85 --><ScalarVariable name="options.derivatives" valueReference="84" causality="parameter" variability="fixed" initial="exact" description="Along which model the ude law differentiates its signals: 0 disturbance-aware, 1 paper-nominal, 2 numerical, 3 disturbance-free">
       <Enumeration declaredType="DerivativeModel" start="0"/>
     </ScalarVariable>
-    <!-- index 83 --><ScalarVariable name="options.numdiff_cutoff_hz" valueReference="82" causality="parameter" variability="fixed" initial="exact" description="Cut-off of the first-order low-pass on each numerical derivative (options.derivatives = numerical)">
+    <!-- index 86 --><ScalarVariable name="options.numdiff_cutoff_hz" valueReference="85" causality="parameter" variability="fixed" initial="exact" description="Cut-off of the first-order low-pass on each numerical derivative (options.derivatives = numerical)">
       <Real unit="Hz" start="5.0" min="0.0" max="1000000.0"/>
     </ScalarVariable>
-    <!-- index 84 --><ScalarVariable name="options.cable_feedforward" valueReference="83" causality="parameter" variability="fixed" initial="exact" description="Coefficient of n_d in W: 0 unit, 1 k-n">
+    <!-- index 87 --><ScalarVariable name="options.actuator_lag_s" valueReference="86" causality="parameter" variability="fixed" initial="exact" description="Declared first-order lag of the motors (the gain schedule and the load-mass estimate use it)">
+      <Real unit="s" start="0.0" min="0.0" max="10.0"/>
+    </ScalarVariable>
+    <!-- index 88 --><ScalarVariable name="options.velocity_cutoff_hz" valueReference="87" causality="parameter" variability="fixed" initial="exact" description="Declared cut-off of the first-order low-pass the measured velocities come through (0: true velocities)">
+      <Real unit="Hz" start="0.0" min="0.0" max="1000000.0"/>
+    </ScalarVariable>
+    <!-- index 89 --><ScalarVariable name="options.gain_schedule" valueReference="88" causality="parameter" variability="fixed" initial="exact" description="How the ude law's inner gains follow the declared control period and actuator lag: 0 actuation-delay, 1 fixed">
+      <Enumeration declaredType="GainSchedule" start="0"/>
+    </ScalarVariable>
+    <!-- index 90 --><ScalarVariable name="options.cable_length" valueReference="89" causality="parameter" variability="fixed" initial="exact" description="Which cable length the ude law uses: 0 measured, 1 told">
+      <Enumeration declaredType="CableLengthSource" start="0"/>
+    </ScalarVariable>
+    <!-- index 91 --><ScalarVariable name="options.load_mass" valueReference="90" causality="parameter" variability="fixed" initial="exact" description="Which load mass the ude law uses: 0 estimated, 1 told">
+      <Enumeration declaredType="LoadMassSource" start="0"/>
+    </ScalarVariable>
+    <!-- index 92 --><ScalarVariable name="options.cable_feedforward" valueReference="91" causality="parameter" variability="fixed" initial="exact" description="Coefficient of n_d in W: 0 unit, 1 k-n">
       <Enumeration declaredType="CableFeedforward" start="0"/>
     </ScalarVariable>
-    <!-- index 85 --><ScalarVariable name="controller.law" valueReference="84" causality="parameter" variability="fixed" initial="exact" description="The control law: 0 ude, 1 ude-disturbance-free, 2 nominal, 3 ude-numdiff, 4 ude-paper, 5 geometric">
+    <!-- index 93 --><ScalarVariable name="controller.law" valueReference="92" causality="parameter" variability="fixed" initial="exact" description="The control law: 0 ude, 1 ude-disturbance-free, 2 nominal, 3 ude-numdiff, 4 ude-paper, 5 geometric">
       <Enumeration declaredType="LawKind" start="0"/>
     </ScalarVariable>
-    <!-- index 86 --><ScalarVariable name="geometric.k_x" valueReference="85" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: load position gain k_x">
+    <!-- index 94 --><ScalarVariable name="geometric.k_x" valueReference="93" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: load position gain k_x">
       <Real unit="N/m" start="0.52" min="0.0" max="1000000.0"/>
     </ScalarVariable>
-    <!-- index 87 --><ScalarVariable name="geometric.k_v" valueReference="86" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: load velocity gain k_v">
+    <!-- index 95 --><ScalarVariable name="geometric.k_v" valueReference="94" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: load velocity gain k_v">
       <Real unit="N.s/m" start="0.52" min="0.0" max="1000000.0"/>
     </ScalarVariable>
-    <!-- index 88 --><ScalarVariable name="geometric.k_q" valueReference="87" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: cable direction gain k_q">
+    <!-- index 96 --><ScalarVariable name="geometric.k_q" valueReference="95" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: cable direction gain k_q">
       <Real unit="N" start="8.064" min="0.0" max="1000000.0"/>
     </ScalarVariable>
-    <!-- index 89 --><ScalarVariable name="geometric.k_omega" valueReference="88" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: cable rate gain k_omega">
+    <!-- index 97 --><ScalarVariable name="geometric.k_omega" valueReference="96" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: cable rate gain k_omega">
       <Real unit="N.s" start="2.016" min="0.0" max="1000000.0"/>
     </ScalarVariable>
-    <!-- index 90 --><ScalarVariable name="geometric.k_r" valueReference="89" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: attitude gain k_R of the body-rate command">
+    <!-- index 98 --><ScalarVariable name="geometric.k_r" valueReference="97" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: attitude gain k_R of the body-rate command">
       <Real unit="1/s" start="10.0" min="0.0" max="1000000.0"/>
     </ScalarVariable>
   </ModelVariables>
@@ -371,6 +413,9 @@
       <Unknown index="53" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
       <Unknown index="54" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
       <Unknown index="55" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="56" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="57" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="58" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="35" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
@@ -394,6 +439,9 @@
       <Unknown index="53" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
       <Unknown index="54" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
       <Unknown index="55" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="56" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="57" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
+      <Unknown index="58" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -61,6 +61,9 @@ pub mod col {
     /// The load mass the law used, and the excitation its estimate saw.
     pub const M_L: &str = "m_l_in_use_kg";
     pub const MASS_EXCITATION: &str = "mass_excitation_m2_s4";
+    /// The plant's true load mass and cable length.
+    pub const M_L_TRUE: &str = "m_l_true_kg";
+    pub const ELL_TRUE: &str = "ell_true_m";
     pub const E_R: Vec3 = v("e_r", "1");
     // the geometric law's terms
     pub const LOAD_FORCE_A: Vec3 = v("load_force_a", "n");
@@ -135,6 +138,8 @@ pub fn columns(law: &LawTerms) -> Vec<Column> {
             c.push(scalar(col::MASS_EXCITATION, |s| {
                 ude(s, |u| u.mass_excitation)
             }));
+            c.push(scalar(col::M_L_TRUE, |s| s.true_m_l));
+            c.push(scalar(col::ELL_TRUE, |s| s.true_ell));
         }
         LawTerms::Geometric(_) => {
             c.extend(vec3(col::LOAD_FORCE_A, |s| geometric(s, |g| g.load_force)));

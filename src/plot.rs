@@ -325,6 +325,33 @@ pub fn plot_run(
     if t.has(&col::DELTA_L_HAT.name('x')) {
         files.push(estimates_plot(t, title, dir, disturbance_free)?);
     }
+    if t.has(col::M_L) && t.has(col::M_L_TRUE) {
+        let f = dir.join("load-estimates.png");
+        time_panels(
+            &f,
+            &format!("{title}: the law's load mass and cable length against the truth"),
+            time,
+            &[
+                (
+                    "load mass (docs/control-law.md section 10)",
+                    "m_L [kg]",
+                    vec![
+                        line("m_L the law used", t.col(col::M_L)?),
+                        line("true m_L", t.col(col::M_L_TRUE)?),
+                    ],
+                ),
+                (
+                    "cable length (docs/control-law.md section 9)",
+                    "l [m]",
+                    vec![
+                        line("l the law used", t.col(col::ELL)?),
+                        line("true l", t.col(col::ELL_TRUE)?),
+                    ],
+                ),
+            ],
+        )?;
+        files.push(f);
+    }
     let f = dir.join("commands.png");
     time_panels(
         &f,

@@ -50,6 +50,9 @@ pub struct Sample {
     pub tension: f64,
     /// Definition 1's `P(t)` of the reference (true parameters).
     pub feasibility_p: f64,
+    /// The plant's true load mass [kg] and cable length [m] (what the law's estimates aim at).
+    pub true_m_l: f64,
+    pub true_ell: f64,
     pub command: Command,
     pub diagnostics: Diagnostics,
     /// External forces, averaged over the control step [N].
@@ -213,6 +216,8 @@ impl ClosedLoop<'_> {
             cable_rate_deg_s: d.omega.norm().to_degrees(),
             tension: f64::INFINITY,
             feasibility_p: feasibility_p(&reference, &self.true_model),
+            true_m_l: self.true_model.m_l,
+            true_ell: self.true_model.ell,
             command: out.command,
             diagnostics: *d,
             forces: ExternalForces::default(),

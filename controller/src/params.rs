@@ -451,6 +451,27 @@ pub struct UdeParams {
 }
 
 impl LawOptions {
+    /// What the law is declared to fly with that the FMU sets (its control period is the FMU's
+    /// own `control_period`): the actuator lag and the velocity filter, `null` read as 0.
+    pub const DECLARED: [Field<LawOptions>; 2] = [
+        Field {
+            name: "actuator_lag_s",
+            unit: "s",
+            bound: Bound::non_negative(10.0),
+            doc: "Declared first-order lag of the motors (the gain schedule and the load-mass estimate use it)",
+            get: |o| o.actuator_lag_s.unwrap_or(0.0),
+            set: |o, v| o.actuator_lag_s = Some(v),
+        },
+        Field {
+            name: "velocity_cutoff_hz",
+            unit: "Hz",
+            bound: Bound::non_negative(1e6),
+            doc: "Declared cut-off of the first-order low-pass the measured velocities come through (0: true velocities)",
+            get: |o| o.velocity_cutoff_hz.unwrap_or(0.0),
+            set: |o, v| o.velocity_cutoff_hz = Some(v),
+        },
+    ];
+
     pub const FIELDS: [Field<LawOptions>; 1] = [field!(
         LawOptions,
         numdiff_cutoff_hz,

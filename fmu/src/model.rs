@@ -131,6 +131,8 @@ impl Model {
                     .map_err(|e| format!("{} = {e}", v.name))?;
             }
         }
+        // the law is declared the FMU's own control period (the gain schedule reads it)
+        spec.options.control_period_s = Some(self.period());
         spec.validate()?;
         Ok(spec)
     }
@@ -261,6 +263,14 @@ impl Model {
         self.put3(ix.delta_c_hat, ude.delta_c_hat);
         self.put3(ix.n_d, d.n_d);
         self.values[ix.t_x] = d.law.tension_demand();
+        // the parameters the law used (the told ones under the geometric law)
+        let (m_l, ell, measured) = match d.law.ude() {
+            Some(u) => (u.m_l, u.ell, u.ell_measured),
+            None => (self.spec.model.m_l, self.spec.model.ell, false),
+        };
+        self.values[ix.m_l] = m_l;
+        self.values[ix.ell] = ell;
+        self.values[ix.ell_measured] = measured as u8 as f64;
         let p = feasibility_p(&reference, &self.spec.model);
         self.values[ix.max_feasibility_p] = self.values[ix.max_feasibility_p].max(p);
         self.values[ix.samples] += 1.0;

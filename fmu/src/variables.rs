@@ -14,8 +14,8 @@
 
 use controller::fields::{Bound, Field};
 use controller::{
-    CableFeedforward, Choice, DerivativeModel, Gains, GeometricGains, LawKind, LawOptions, LawSpec,
-    ModelParams, TrajectoryKind,
+    CableFeedforward, CableLengthSource, Choice, DerivativeModel, GainSchedule, Gains,
+    GeometricGains, LawKind, LawOptions, LawSpec, LoadMassSource, ModelParams, TrajectoryKind,
 };
 pub use qsls_fmi::variables::{Builder, Causality, EnumType, Kind, UNITS, Variability, Variable};
 use std::sync::OnceLock;
@@ -31,6 +31,9 @@ pub enum Bind {
     Law,
     Derivatives,
     CableFeedforward,
+    GainSchedule,
+    CableLength,
+    LoadMass,
 }
 
 impl Bind {
@@ -45,6 +48,9 @@ impl Bind {
             Bind::Law => spec.kind.value() as f64,
             Bind::Derivatives => spec.options.derivatives.value() as f64,
             Bind::CableFeedforward => spec.options.cable_feedforward.value() as f64,
+            Bind::GainSchedule => spec.options.gain_schedule.value() as f64,
+            Bind::CableLength => spec.options.cable_length.value() as f64,
+            Bind::LoadMass => spec.options.load_mass.value() as f64,
         }
     }
 
@@ -63,6 +69,9 @@ impl Bind {
             Bind::CableFeedforward => {
                 spec.options.cable_feedforward = CableFeedforward::try_from(e)?
             }
+            Bind::GainSchedule => spec.options.gain_schedule = GainSchedule::try_from(e)?,
+            Bind::CableLength => spec.options.cable_length = CableLengthSource::try_from(e)?,
+            Bind::LoadMass => spec.options.load_mass = LoadMassSource::try_from(e)?,
         }
         Ok(())
     }
@@ -144,6 +153,10 @@ pub struct Index {
     pub n_d: [usize; 3],
     pub t_x: usize,
     pub max_feasibility_p: usize,
+    /// The load mass and cable length the law used, and whether that length is the measured one.
+    pub m_l: usize,
+    pub ell: usize,
+    pub ell_measured: usize,
     pub samples: usize,
     pub held_samples: usize,
     // the FMU's own parameters
@@ -294,6 +307,33 @@ fn build() -> Variables {
         "Cable tension the law asks: T_x = n'F_xd, eq (10), under the UDE laws; -A'q under the geometric law",
     );
     let max_feasibility_p = b.real("diagnostics.max_feasibility_p", Output, Discrete, "", 0.0, Bound::FINITE, "Largest P(t) of Definition 1 over the reference so far (believed parameters; must stay < 1)");
+    let m_l = b.real(
+        "estimate.m_l",
+        Output,
+        Discrete,
+        "kg",
+        spec.model.m_l,
+        Bound::FINITE,
+        "Load mass the law used: estimated online with options.load_mass = estimated (docs/control-law.md section 10), else the told model.m_l",
+    );
+    let ell = b.real(
+        "estimate.ell",
+        Output,
+        Discrete,
+        "m",
+        spec.model.ell,
+        Bound::FINITE,
+        "Cable length the law used: measured from the positions with options.cable_length = measured (docs/control-law.md section 9), else the told model.ell",
+    );
+    let ell_measured = b.real(
+        "estimate.ell_measured",
+        Output,
+        Discrete,
+        "",
+        0.0,
+        Bound::FINITE,
+        "1 when estimate.ell is the measured cable length, 0 when it is the told one",
+    );
     let samples = b.push(Variable {
         name: "diagnostics.samples".into(),
         kind: Kind::Integer,
@@ -401,6 +441,30 @@ fn build() -> Variables {
     for f in &LawOptions::FIELDS {
         b.field("options", f, Fixed, Bind::Options(f));
     }
+    for f in &LawOptions::DECLARED {
+        b.field("options", f, Fixed, Bind::Options(f));
+    }
+    b.choice(
+        "options.gain_schedule",
+        "GainSchedule",
+        spec.options.gain_schedule,
+        "How the ude law's inner gains follow the declared control period and actuator lag",
+        Some(Bind::GainSchedule),
+    );
+    b.choice(
+        "options.cable_length",
+        "CableLengthSource",
+        spec.options.cable_length,
+        "Which cable length the ude law uses",
+        Some(Bind::CableLength),
+    );
+    b.choice(
+        "options.load_mass",
+        "LoadMassSource",
+        spec.options.load_mass,
+        "Which load mass the ude law uses",
+        Some(Bind::LoadMass),
+    );
     b.choice(
         "options.cable_feedforward",
         "CableFeedforward",
@@ -434,6 +498,9 @@ fn build() -> Variables {
         n_d,
         t_x,
         max_feasibility_p,
+        m_l,
+        ell,
+        ell_measured,
         samples,
         held_samples,
         control_period,

@@ -120,13 +120,17 @@ fn every_start_value_and_range_in_the_xml_is_the_rust_default_and_validation() {
             );
         }
     }
-    // model (4), gains (10), yaw, options (3), law, geometric (5)
-    assert_eq!(bound_count, 24);
+    // model (4), gains (10), yaw, options (8: numdiff cut-off, actuator lag, velocity cut-off,
+    // derivatives, cable feedforward, gain schedule, cable length, load mass), law, geometric (5)
+    assert_eq!(bound_count, 29);
 }
 
 #[test]
 fn enumerations_list_every_rust_choice_in_order() {
-    use controller::{Choice, DerivativeModel, LawKind, TrajectoryKind};
+    use controller::{
+        CableLengthSource, Choice, DerivativeModel, GainSchedule, LawKind, LoadMassSource,
+        TrajectoryKind,
+    };
     let xml = committed();
     for (ty, names) in [
         (
@@ -140,6 +144,18 @@ fn enumerations_list_every_rust_choice_in_order() {
         (
             "TrajectoryKind",
             TrajectoryKind::ALL.iter().map(|c| c.name()).collect(),
+        ),
+        (
+            "GainSchedule",
+            GainSchedule::ALL.iter().map(|c| c.name()).collect(),
+        ),
+        (
+            "CableLengthSource",
+            CableLengthSource::ALL.iter().map(|c| c.name()).collect(),
+        ),
+        (
+            "LoadMassSource",
+            LoadMassSource::ALL.iter().map(|c| c.name()).collect(),
         ),
     ] {
         let at = xml.find(&format!("<SimpleType name=\"{ty}\">")).expect(ty);

@@ -159,9 +159,10 @@ def item(fmu_path, variable, name):
     return next(int(i.value) for i in v.declaredType.items if i.name == name)
 
 
-def fly(fmu_path, tmp_path, seconds, disturbance_seed=None, law="ude"):
+def fly(fmu_path, tmp_path, seconds, disturbance_seed=None, law="ude", reals=None, watch=()):
     """The FMU (FMU2Slave) flying the numpy plant on the Lissajous at 0.5 m/s, at 1 kHz,
-    with `controller.law` = the item called `law`."""
+    with `controller.law` = the item called `law`, the parameters `reals` (name: value) set, and
+    the outputs `watch` read after each step (into `fly.watched`, one row a step)."""
     md, vr = vrs(fmu_path)
     unzipdir = extract(fmu_path, str(tmp_path / "unzipped"))
     fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier=md.coSimulation.modelIdentifier,
@@ -170,6 +171,10 @@ def fly(fmu_path, tmp_path, seconds, disturbance_seed=None, law="ude"):
     fmu.setupExperiment(startTime=0.0)
     fmu.enterInitializationMode()
     fmu.setInteger([vr["controller.law"]], [item(fmu_path, "controller.law", law)])
+    for name, value in (reals or {}).items():
+        fmu.setReal([vr[name]], [value])
+    watch_vr = [vr[n] for n in watch]
+    fly.watched = []
     names = [f"{b}[{i}]" for b in ["load.position", "load.velocity", "quad.position", "quad.velocity"] for i in (1, 2, 3)]
     names += [f"quad.attitude[{i}]" for i in (1, 2, 3, 4)]
     in_vr = [vr[n] for n in names]
@@ -189,6 +194,8 @@ def fly(fmu_path, tmp_path, seconds, disturbance_seed=None, law="ude"):
         fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
         out = fmu.getReal(out_vr)
         errors.append((t, out[4]))
+        if watch_vr:
+            fly.watched.append(fmu.getReal(watch_vr))
         d_l, d_q = (dist.d_l, dist.d_q) if dist else (np.zeros(3), np.zeros(3))
         plant.step(out[0], np.array(out[1:4]), h, d_l, d_q)
         if dist:
@@ -220,6 +227,17 @@ def test_fmpy_closed_loop_without_disturbance_converges_like_the_rust_run(fmu_pa
     assert ours < 1e-4 and errors[-1, 1] < 1e-3
     assert abs(ours / rust - 1.0) < 0.05
     assert abs(np.linalg.norm(plant.p_q - plant.p_l) - ELL) < 1e-6
+
+
+def test_the_fmus_load_estimates_converge_on_a_plant_other_than_it_was_told(fmu_path, tmp_path):
+    # told 0.03 kg and 0.65 m; the numpy plant has 0.05 kg and 0.6 m
+    fly(fmu_path, tmp_path, 30.0, reals={"model.m_l": 0.03, "model.ell": 0.65},
+        watch=("estimate.m_l", "estimate.ell", "estimate.ell_measured"))
+    w = np.array(fly.watched)
+    print(f"\nFMU estimates at 20 s: m_L {w[20000, 0]:.5f} kg, l {w[20000, 1]:.6f} m (measured: {w[20000, 2]})")
+    assert w[0, 0] == 0.03 and w[0, 2] == 0.0
+    assert abs(w[20000, 0] - 0.05) < 0.05 * 0.05
+    assert abs(w[20000, 1] - ELL) < 1e-3 and w[20000, 2] == 1.0
 
 
 def test_fmpy_geometric_law_without_disturbance_converges_like_the_rust_run(fmu_path, tmp_path):
