@@ -46,7 +46,21 @@ pub struct Row {
     pub cross: Option<Summary>,
     /// The same scenario with each baseline controller (`--compare`).
     pub compare: Vec<(LawKind, Summary)>,
+    /// The same scenario with each of the default law's own options turned back
+    /// ([`VARIANTS`], by index; `--compare`, where the row flies the default `ude`).
+    pub variants: Vec<(usize, Summary)>,
 }
+
+/// The default law's options that `--compare` turns back one at a time: the column's name and
+/// its `--set` (docs/control-law.md §11).
+pub const VARIANTS: [(&str, &str); 3] = [
+    (
+        "ude, fixed gains",
+        "controller.options.gain_schedule=\"fixed\"",
+    ),
+    ("ude, mass told", "controller.options.load_mass=\"told\""),
+    ("ude, l told", "controller.options.cable_length=\"told\""),
+];
 
 /// Why a run is in the batch.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -54,6 +68,7 @@ enum Role {
     Main,
     Cross,
     Compare(LawKind),
+    Variant(usize),
 }
 
 /// The whole validation.
@@ -292,6 +307,12 @@ pub fn validate(
                 r.controller.kind = kind;
                 jobs.push((r, Role::Compare(kind)));
             }
+            if s.controller.kind == LawKind::Ude {
+                for (i, (_, set)) in VARIANTS.iter().enumerate() {
+                    let r = scenario::load_with(name, &[set.to_string()], overrides)?;
+                    jobs.push((r, Role::Variant(i)));
+                }
+            }
         }
     }
     let bar = crate::sweep::progress_bar(
@@ -341,6 +362,7 @@ pub fn validate(
             summary: run.summary,
             cross: None,
             compare: Vec::new(),
+            variants: Vec::new(),
             scenario: s,
         });
     }
@@ -349,33 +371,53 @@ pub fn validate(
             match role {
                 Role::Cross => row.cross = Some(summary),
                 Role::Compare(kind) => row.compare.push((kind, summary)),
+                Role::Variant(i) => row.variants.push((i, summary)),
                 Role::Main => {}
             }
         }
     }
     rows.sort_by(|a, b| a.scenario.name.cmp(&b.scenario.name));
+    for row in &mut rows {
+        row.variants.sort_by_key(|v| v.0);
+    }
     let report = Report { rows };
     std::fs::write(out.join("report.md"), markdown(&report))
         .map_err(|e| format!("cannot write report.md: {e}"))?;
     Ok(report)
 }
 
+/// A compared run's cell: its mean load error, or when it diverged.
+fn cell(c: Option<&Summary>) -> String {
+    match c {
+        Some(c) if c.diverged => {
+            format!("diverged at {:.1} s", c.diverged_at_s.unwrap_or(f64::NAN))
+        }
+        Some(c) => format!("{:.2} cm", c.mean_load_error_m * 100.0),
+        None => "–".into(),
+    }
+}
+
 /// The summary table printed by `qsls validate` and at the top of `report.md`: one row per
-/// scenario, a column per baseline with `--compare`.
+/// scenario, a column per baseline and per [`VARIANTS`] entry with `--compare`.
 pub fn table(r: &Report) -> String {
     let kinds: Vec<LawKind> = r
         .rows
         .first()
         .map(|row| row.compare.iter().map(|c| c.0).collect())
         .unwrap_or_default();
+    let variants = r.rows.iter().any(|row| !row.variants.is_empty());
+    let n_variants = if variants { VARIANTS.len() } else { 0 };
     let mut t = String::from(
         "| scenario | plant | controller | paper | ours | at or under | other checks | diverged |",
     );
     for k in &kinds {
         let _ = write!(t, " {} |", k.name());
     }
+    for (name, _) in VARIANTS.iter().take(n_variants) {
+        let _ = write!(t, " {name} |");
+    }
     t += "\n|---|---|---|---|---|---|---|---|";
-    t += &"---|".repeat(kinds.len());
+    t += &"---|".repeat(kinds.len() + n_variants);
     t += "\n";
     for row in &r.rows {
         let s = &row.summary;
@@ -417,14 +459,12 @@ pub fn table(r: &Report) -> String {
             if s.diverged { "**yes**" } else { "no" }
         );
         for k in &kinds {
-            let cell = match row.compare.iter().find(|c| c.0 == *k) {
-                Some((_, c)) if c.diverged => {
-                    format!("diverged at {:.1} s", c.diverged_at_s.unwrap_or(f64::NAN))
-                }
-                Some((_, c)) => format!("{:.2} cm", c.mean_load_error_m * 100.0),
-                None => "–".into(),
-            };
-            let _ = write!(t, " {cell} |");
+            let c = row.compare.iter().find(|c| c.0 == *k).map(|c| &c.1);
+            let _ = write!(t, " {} |", cell(c));
+        }
+        for i in 0..n_variants {
+            let c = row.variants.iter().find(|v| v.0 == i).map(|v| &v.1);
+            let _ = write!(t, " {} |", cell(c));
         }
         t += "\n";
     }

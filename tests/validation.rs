@@ -1,4 +1,4 @@
-//! `qsls validate`: the paper's experiments as scenarios, held to the paper's numbers (issue 5).
+//! `qsls validate`: the paper's experiments as scenarios, held to the paper's numbers.
 
 use controller::{Choice, LawKind};
 use qsls::scenario::Overrides;
@@ -88,6 +88,30 @@ fn validation_holds_the_papers_experimental_results_and_comparison_and_writes_th
             );
         }
     }
+    // --compare also turns back each of the default law's options (docs/control-law.md §11):
+    // a column each, a run each on every scenario, and the variants differ from the default
+    // where the option matters (the fixed gains on the 100 Hz experiments, the told mass where
+    // the law is told a wrong one)
+    let table = qsls::validate::table(&report);
+    for (name, _) in qsls::validate::VARIANTS {
+        assert!(
+            table.lines().next().unwrap().contains(name),
+            "no column {name}"
+        );
+    }
+    for r in &report.rows {
+        assert_eq!(
+            r.variants.iter().map(|v| v.0).collect::<Vec<_>>(),
+            [0, 1, 2],
+            "{}",
+            r.summary.scenario
+        );
+    }
+    let mean = |name: &str, i: usize| row(name).variants[i].1.mean_load_error_m;
+    assert!(mean("exp-wind", 0) != row("exp-wind").summary.mean_load_error_m);
+    assert!(
+        mean("exp-lissajous-1.0", 1) > 2.0 * row("exp-lissajous-1.0").summary.mean_load_error_m
+    );
     assert_eq!(row("exp-strikes").checks.len(), 4);
     // 2 signs, 2 estimates within 10 % of the external-force part, 4 recoveries
     assert_eq!(row("exp-wind").checks.len(), 8);
