@@ -451,8 +451,9 @@ pub fn eigenvector_magnitudes(j: &DMatrix<f64>, l: Eigenvalue) -> Vec<f64> {
 pub struct GainMargin {
     /// `k_l`, `k_c`, `k_x`, `k_y`.
     pub gain: String,
-    /// Its value [1/s].
+    /// Its value as configured, and as the law uses it (after the gain schedule) [1/s].
     pub value: f64,
+    pub in_use: f64,
     /// The factor on it at which the largest eigenvalue magnitude reaches 1: above 1 when the
     /// loop is stable (it stays stable up to that factor), below 1 when it is not (it becomes
     /// stable below that factor); `None` when no factor in `[1/MARGIN_SEARCH, MARGIN_SEARCH]`
@@ -541,13 +542,14 @@ pub fn analyse(s: &Scenario) -> Result<StabilityReport, String> {
     mode.sort_by(|a, b| b.1.total_cmp(&a.1));
     mode.truncate(5);
     let rho = l.magnitude();
-    let g = s.law_spec().ude_params().gains;
+    let params = s.law_spec().ude_params();
+    let (g, u) = (params.gains, params.gains_in_use());
     let mut margins = Vec::new();
-    for (name, value) in [
-        ("k_l", g.k_l),
-        ("k_c", g.k_c),
-        ("k_x", g.k_x),
-        ("k_y", g.k_y),
+    for (name, value, in_use) in [
+        ("k_l", g.k_l, u.k_l),
+        ("k_c", g.k_c, u.k_c),
+        ("k_x", g.k_x, u.k_x),
+        ("k_y", g.k_y, u.k_y),
     ] {
         let factor = if value > 0.0 {
             margin(s, name, rho)?
@@ -557,6 +559,7 @@ pub fn analyse(s: &Scenario) -> Result<StabilityReport, String> {
         margins.push(GainMargin {
             gain: name.into(),
             value,
+            in_use,
             factor,
         });
     }
@@ -611,10 +614,15 @@ impl StabilityReport {
             let f = match m.factor {
                 _ if m.value == 0.0 => "unused (0)".to_string(),
                 Some(f) => format!("{f:.3}"),
-                None if self.spectral_radius < 1.0 => format!("> {MARGIN_SEARCH}"),
-                None => format!("< 1/{MARGIN_SEARCH}"),
+                None if self.spectral_radius < 1.0 => {
+                    format!("> {MARGIN_SEARCH} (stable up to that factor)")
+                }
+                None => format!("none down to 1/{MARGIN_SEARCH} makes it stable"),
             };
-            o += &format!("  {} = {}: {f}\n", m.gain, m.value);
+            o += &format!(
+                "  {} = {} ({:.4} in use after the gain schedule): {f}\n",
+                m.gain, m.value, m.in_use
+            );
         }
         o
     }

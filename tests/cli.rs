@@ -224,3 +224,38 @@ fn log_every_10_writes_every_tenth_row_and_the_same_summary() {
         Some(2)
     );
 }
+
+#[test]
+fn stability_exits_0_when_stable_1_when_not_and_2_on_a_law_it_cannot_linearise() {
+    let base = [
+        "stability",
+        "hover",
+        "--plant",
+        "rigid",
+        "--set",
+        "control_period_s=0.01",
+    ];
+    let out = qsls(&base);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(0), "{text}");
+    assert!(
+        text.contains("(stable)") && text.contains("k_l = 10 (6.8000 in use"),
+        "{text}"
+    );
+    let mut fixed = base.to_vec();
+    fixed.extend(["--set", "controller.options.gain_schedule=fixed"]);
+    let out = qsls(&fixed);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(1), "{text}");
+    assert!(text.contains("UNSTABLE"), "{text}");
+    let mut json = base.to_vec();
+    json.push("--json");
+    let out = qsls(&json);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    assert!(v["spectral_radius"].as_f64().unwrap() < 1.0);
+    let mut geometric = base.to_vec();
+    geometric.extend(["--controller", "geometric"]);
+    let out = qsls(&geometric);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("'geometric'"));
+}
