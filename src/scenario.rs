@@ -370,6 +370,8 @@ impl Scenario {
         ] {
             Bound::positive(f64::INFINITY).check(name, "", v)?;
         }
+        mujoco_plant::VehicleParams::check_timestep(self.plant_dt_s)
+            .map_err(|e| format!("plant_dt_s: {e}"))?;
         let ratio = self.control_period_s / self.plant_dt_s;
         if (ratio - ratio.round()).abs() > 1e-9 || ratio.round() < 1.0 {
             return Err(format!(

@@ -90,6 +90,11 @@ fn bad_input_exits_with_code_2_and_says_why() {
             "duration_s",
         ),
         (vec!["run", "/no/such/file.json"], "no scenario named"),
+        // a step that would never reach the end of the run
+        (
+            vec!["run", "sim-lissajous", "--set", "plant_dt_s=1e-300"],
+            "plant_dt_s: plant timestep 1e-300 s is outside [1e-6, 1e0] s",
+        ),
     ] {
         let out = qsls(&args);
         assert_eq!(out.status.code(), Some(2), "{args:?}");

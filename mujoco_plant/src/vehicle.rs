@@ -210,12 +210,22 @@ pub const ROTOR_LAYOUT: [(f64, f64, f64); 4] = [
     (-1.0, 1.0, -1.0), // back right
 ];
 
+/// The shortest and longest plant step accepted [s].
+pub const MIN_TIMESTEP_S: f64 = 1e-6;
+pub const MAX_TIMESTEP_S: f64 = 1.0;
+
 impl VehicleParams {
-    /// An error unless the physics step `timestep` [s] is finite and positive (both rigid
-    /// plants call this).
+    /// An error unless the physics step `timestep` [s] is within `[1e-6, 1]` s (every plant
+    /// calls this: a step of 1e-300 s would never reach the end of a run).
     pub fn check_timestep(timestep: f64) -> Result<(), String> {
         if !(timestep.is_finite() && timestep > 0.0) {
             return Err(format!("plant timestep must be positive, got {timestep}"));
+        }
+        // a step of 1e-300 s would take forever to reach any time of interest
+        if !(MIN_TIMESTEP_S..=MAX_TIMESTEP_S).contains(&timestep) {
+            return Err(format!(
+                "plant timestep {timestep:e} s is outside [{MIN_TIMESTEP_S:e}, {MAX_TIMESTEP_S:e}] s"
+            ));
         }
         Ok(())
     }

@@ -55,6 +55,7 @@ impl AnyPlant {
     /// The plant `cfg.kind` with the true parameters of `cfg`, stepping by `dt` [s], at the
     /// initial state `initial` (rigid plants: rotors at hover thrust).
     pub fn build(cfg: &PlantConfig, initial: &InitialConfig, dt: f64) -> Result<Self, String> {
+        mujoco_plant::VehicleParams::check_timestep(dt)?;
         Ok(match cfg.kind {
             PlantKind::Analytic => {
                 AnyPlant::Analytic(PaperPlant::new(cfg.model, &initial.state(), dt))

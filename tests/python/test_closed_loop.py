@@ -164,7 +164,7 @@ class Captured:
         assert needle in "\n".join(self.lines), self.lines
 
 
-@pytest.mark.parametrize("case", ["nan-command", "zero-step", "zero-mass", "negative-length", "unknown-kind"])
+@pytest.mark.parametrize("case", ["nan-command", "zero-step", "zero-mass", "negative-length", "unknown-kind", "tiny-plant-step"])
 def test_bad_input_to_the_plant_fmu_is_an_error_with_a_log_line_and_the_host_lives(tmp_path, case):
     c = Captured(tmp_path, case)
     f, vr = c.fmu, c.vr
@@ -174,6 +174,10 @@ def test_bad_input_to_the_plant_fmu_is_an_error_with_a_log_line_and_the_host_liv
         c.expect("model.ell = -0.6 is outside its admissible range (0, 100] m", f.setReal, [vr["model.ell"]], [-0.6])
     elif case == "unknown-kind":
         c.expect("plant.kind = 3 is not a plant (0 analytic, 1 mujoco, 2 rigid)", f.setInteger, [vr["plant.kind"]], [3])
+    elif case == "tiny-plant-step":
+        # a step that would never reach the end of a doStep: refused, not flown
+        f.setReal([vr["plant.dt"]], [1e-300])
+        c.expect("plant timestep 1e-300 s is outside [1e-6, 1e0] s", f.exitInitializationMode)
     else:
         f.exitInitializationMode()
         if case == "nan-command":
