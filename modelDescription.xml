@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QslsUdeController" guid="{b45df3aa-edc2-21a5-3dc2-bbddb7c313a2}" description="UDE-based robust controller for a quadrotor with a cable-slung load: measured load and quadrotor states in, thrust and body-rate command out" generationTool="qsls-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="QslsUdeController" guid="{03af0a08-d0be-edf0-c5e2-8783b2b2ddf5}" description="UDE-based robust controller for a quadrotor with a cable-slung load: measured load and quadrotor states in, thrust and body-rate command out" generationTool="qsls-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="QslsUdeController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -53,7 +53,7 @@
     </SimpleType>
     <SimpleType name="GainSchedule">
       <Enumeration>
-        <Item name="actuation-delay" value="0" description="every gain scaled by min(1, tau_ref/(h/2 + tau_a)) from the declared control period and actuator lag"/>
+        <Item name="actuation-delay" value="0" description="the inner loops' gains scaled by min(1, tau_ref/(h/2 + tau_a)) from the declared control period and actuator lag"/>
         <Item name="fixed" value="1" description="the gains as given"/>
       </Enumeration>
     </SimpleType>

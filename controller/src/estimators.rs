@@ -1,8 +1,11 @@
-//! Online estimates of the load's parameters from the measurements (docs/control-law.md §9).
+//! Online estimates of the load's parameters from the measurements (docs/control-law.md §9,
+//! §10).
 //!
 //! - [`CableLengthEstimate`]: the cable length `ℓ` from the measured positions,
 //!   `d = ‖p_Q - p_L‖`, filtered with a bounded step, used wherever the law uses `ℓ` once it has
 //!   seen enough plausible samples; the told `ℓ` is the start and the fallback.
+//! - [`LoadMassEstimate`]: the load mass from the momentum balance of both bodies over each
+//!   control period, the delivered thrust and the measured velocities.
 
 use crate::types::Measurement;
 
@@ -45,16 +48,17 @@ impl CableLengthEstimate {
         }
     }
 
-    /// Whether the measurement `m` is a plausible sample of the cable's length: finite, within
-    /// [`ELL_RATIO_GATE`] of the told length, not lengthening or shortening (taut).
-    pub fn plausible(m: &Measurement, told: f64) -> bool {
+    /// The measured length `d = ‖p_Q - p_L‖` [m] where the measurement `m` is a plausible
+    /// sample of the cable's length: finite, within [`ELL_RATIO_GATE`] of the told length, not
+    /// lengthening or shortening (taut); `None` otherwise.
+    pub fn plausible_length(m: &Measurement, told: f64) -> Option<f64> {
         let d = m.quad_position - m.load_position;
         let len = d.norm();
         if !(len.is_finite() && len > told / ELL_RATIO_GATE && len < told * ELL_RATIO_GATE) {
-            return false;
+            return None;
         }
         let rate = (d / len).dot(&(m.quad_velocity - m.load_velocity));
-        rate.abs() <= ELL_RATE_GATE_M_S
+        (rate.abs() <= ELL_RATE_GATE_M_S).then_some(len)
     }
 
     /// The estimate at time `t` with the new measurement `m`:
@@ -63,8 +67,7 @@ impl CableLengthEstimate {
     pub fn advance(&self, t: f64, m: &Measurement, told: f64) -> Self {
         let h = (t - self.t).max(0.0);
         let mut next = CableLengthEstimate { t, ..*self };
-        if Self::plausible(m, told) {
-            let d = (m.quad_position - m.load_position).norm();
+        if let Some(d) = Self::plausible_length(m, told) {
             let alpha = -(-h / ELL_TIME_CONSTANT_S).exp_m1();
             next.ell += alpha * (d - self.ell).clamp(-ELL_STEP_M, ELL_STEP_M);
             next.last_plausible_t = t;

@@ -319,7 +319,7 @@ impl Choice for GainSchedule {
     fn help(self) -> &'static str {
         match self {
             GainSchedule::ActuationDelay => {
-                "every gain scaled by min(1, tau_ref/(h/2 + tau_a)) from the declared control period and actuator lag"
+                "the inner loops' gains scaled by min(1, tau_ref/(h/2 + tau_a)) from the declared control period and actuator lag"
             }
             GainSchedule::Fixed => "the gains as given",
         }
@@ -482,21 +482,15 @@ impl LawOptions {
 
     pub fn validate(&self) -> Result<(), String> {
         check_fields("", &Self::FIELDS, self)?;
-        for (name, v) in [
-            ("control_period_s", self.control_period_s),
-            ("actuator_lag_s", self.actuator_lag_s),
-        ] {
-            if let Some(v) = v {
-                Bound::non_negative(10.0).check(name, "s", v)?;
-            }
+        // the declared lag and filter through their FMU fields (`null` reads as 0, admissible)
+        check_fields("", &Self::DECLARED, self)?;
+        match self.control_period_s {
+            Some(v) => Bound::non_negative(10.0).check("control_period_s", "s", v),
+            None => Ok(()),
         }
-        if let Some(v) = self.velocity_cutoff_hz {
-            Bound::non_negative(1e6).check("velocity_cutoff_hz", "Hz", v)?;
-        }
-        Ok(())
     }
 
-    /// The factor every gain is scaled by ([`GainSchedule`]).
+    /// The factor the inner loops' gains are scaled by ([`GainSchedule`], [`Gains::scaled`]).
     pub fn schedule_scale(&self) -> f64 {
         match self.gain_schedule {
             GainSchedule::Fixed => 1.0,

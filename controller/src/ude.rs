@@ -260,6 +260,39 @@ impl UdeFilters {
         ]
     }
 
+    /// The filters last updated at `t` from [`UdeFilters::vectors`]' values, in its order.
+    pub fn from_vectors(t: f64, v: [Vector3<f64>; 12]) -> Self {
+        let [
+            delta_l,
+            delta_c,
+            y_l,
+            y_c,
+            a_l,
+            a_c,
+            c_l,
+            c_c,
+            a_x,
+            a_y,
+            a_x_rate,
+            a_y_rate,
+        ] = v;
+        UdeFilters {
+            t,
+            delta_l,
+            delta_c,
+            y_l,
+            y_c,
+            a_l,
+            a_c,
+            c_l,
+            c_c,
+            a_x,
+            a_y,
+            a_x_rate,
+            a_y_rate,
+        }
+    }
+
     /// Names of [`UdeFilters::vectors`], for reports.
     pub const NAMES: [&'static str; 12] = [
         "delta_l", "delta_c", "y_l", "y_c", "a_l", "a_c", "c_l", "c_c", "a_x", "a_y", "a_x_rate",
@@ -433,16 +466,6 @@ impl UdeController {
             + (o.load_mass == LoadMassSource::Estimated) as usize * LoadMassEstimate::LEN
     }
 
-    /// The load-mass estimate, where the load mass is estimated and once updated.
-    pub fn load_mass(&self) -> Option<&LoadMassEstimate> {
-        self.load_mass.as_ref()
-    }
-
-    /// The cable-length estimate, where the cable length is measured and once updated.
-    pub fn cable_length(&self) -> Option<&CableLengthEstimate> {
-        self.cable_length.as_ref()
-    }
-
     /// Set the filters from [`UdeController::filter_vector`]'s numbers, as last updated at `t`.
     /// A measured `ℓ̂` is taken as warmed up and fresh at `t`.
     pub fn set_filter_vector(&mut self, t: f64, x: &[f64]) -> Result<(), String> {
@@ -468,21 +491,7 @@ impl UdeController {
         self.load_mass = (o.load_mass == LoadMassSource::Estimated)
             .then(|| LoadMassEstimate::from_vector(t, rest));
         let v = |i: usize| Vector3::new(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
-        self.filters = Some(UdeFilters {
-            t,
-            delta_l: v(0),
-            delta_c: v(1),
-            y_l: v(2),
-            y_c: v(3),
-            a_l: v(4),
-            a_c: v(5),
-            c_l: v(6),
-            c_c: v(7),
-            a_x: v(8),
-            a_y: v(9),
-            a_x_rate: v(10),
-            a_y_rate: v(11),
-        });
+        self.filters = Some(UdeFilters::from_vectors(t, std::array::from_fn(v)));
         Ok(())
     }
 
@@ -978,7 +987,8 @@ impl Controller for UdeController {
     ) -> Result<ControlOutput, ControlError> {
         check_inputs(t, m, reference)?;
         // §9: the cable length the law uses now
-        let told = self.params.model.ell;
+        let told_model = self.params.model;
+        let told = told_model.ell;
         let cable_length = match self.params.options.cable_length {
             CableLengthSource::Told => None,
             CableLengthSource::Measured => Some(
@@ -989,7 +999,6 @@ impl Controller for UdeController {
         };
         let (ell, ell_measured) = cable_length.map_or((told, false), |e| e.in_use(told));
         // §10: the load mass the law uses now (estimated from the second update on)
-        let told_model = self.params.model;
         let o = &self.params.options;
         let tau_a = o.actuator_lag_s.unwrap_or(0.0);
         let estimate_mass = o.load_mass == LoadMassSource::Estimated;
@@ -1101,21 +1110,12 @@ impl Controller for UdeController {
     fn restore_state(&mut self, bytes: &[u8]) -> Result<(), String> {
         let mut r = StateReader::new(bytes, self.name(), STATE_VERSION)?;
         let filters = if r.flag("UDE filters")? {
-            Some(UdeFilters {
-                t: r.f64()?,
-                delta_l: r.v3()?,
-                delta_c: r.v3()?,
-                y_l: r.v3()?,
-                y_c: r.v3()?,
-                a_l: r.v3()?,
-                a_c: r.v3()?,
-                c_l: r.v3()?,
-                c_c: r.v3()?,
-                a_x: r.v3()?,
-                a_y: r.v3()?,
-                a_x_rate: r.v3()?,
-                a_y_rate: r.v3()?,
-            })
+            let t = r.f64()?;
+            let mut v = [Vector3::zeros(); 12];
+            for x in v.iter_mut() {
+                *x = r.v3()?;
+            }
+            Some(UdeFilters::from_vectors(t, v))
         } else {
             None
         };
