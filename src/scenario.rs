@@ -2,135 +2,22 @@
 //! `--set key=value` overrides any field by its dotted path.
 
 use crate::disturbance::{DisturbanceConfig, Disturbances};
-use crate::plant::analytic::InitialState;
+pub use crate::plant::config::{InitialConfig, PlantConfig, PlantKind};
 use crate::plant::{AnyPlant, Plant};
 use crate::runner::{ClosedLoop, RunConfig, RunLabels, RunOutput};
 use crate::sensing::{SensingConfig, Sensor};
 use controller::fields::Bound;
-use controller::math::exp_so3;
-use controller::{Choice, LawKind, LawSpec, ModelParams, TrajectorySpec};
-use mujoco_plant::{Airframe, MujocoOptions, RateLoopParams, RigidState, VehicleParams};
-use nalgebra::Vector3;
+use controller::{Choice, LawKind, LawSpec, TrajectorySpec};
+use mujoco_plant::RigidState;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 include!(concat!(env!("OUT_DIR"), "/scenarios.rs"));
 
-/// Which plant flies the scenario.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum PlantKind {
-    /// The paper's model of Sec. III (eqs 3-5).
-    #[default]
-    Analytic,
-    /// MuJoCo 3.17: rigid quadrotor, rotors with lag and limits, tendon cable, load.
-    Mujoco,
-    /// The same physics as `mujoco`, written independently in Rust (the cross-check).
-    Rigid,
-}
-
-impl Choice for PlantKind {
-    const WHAT: &'static str = "plant";
-    const ALL: &'static [Self] = &[PlantKind::Analytic, PlantKind::Mujoco, PlantKind::Rigid];
-    fn name(self) -> &'static str {
-        match self {
-            PlantKind::Analytic => "analytic",
-            PlantKind::Mujoco => "mujoco",
-            PlantKind::Rigid => "rigid",
-        }
-    }
-    fn help(self) -> &'static str {
-        match self {
-            PlantKind::Analytic => "the paper's model of Sec. III (eqs 3-5)",
-            PlantKind::Mujoco => {
-                "MuJoCo 3.17: rigid quadrotor, rotors, tendon cable that can go slack, load"
-            }
-            PlantKind::Rigid => "the same physics as mujoco, written independently in Rust",
-        }
-    }
-}
-controller::choice_conversions!(PlantKind);
-
-/// The plant and its **true** parameters.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
-#[serde(deny_unknown_fields, default)]
-pub struct PlantConfig {
-    pub kind: PlantKind,
-    /// Masses, cable length, gravity (all plants).
-    pub model: ModelParams,
-    /// Inertia, rotors, motor lag, tether offset, cable stiffness (rigid plants).
-    pub airframe: Airframe,
-    /// The flight controller's body-rate loop (rigid plants).
-    pub rate_loop: RateLoopParams,
-    /// MuJoCo's integrator and options (the MuJoCo plant).
-    pub mujoco: MujocoOptions,
-}
-
-impl PlantConfig {
-    pub fn vehicle(&self) -> VehicleParams {
-        VehicleParams {
-            model: self.model,
-            airframe: self.airframe,
-            mujoco: self.mujoco,
-        }
-    }
-
-    /// The initial state of a rigid plant: `initial`, rotors at hover thrust.
-    pub fn rigid_initial_state(&self, initial: &InitialConfig) -> RigidState {
-        let i = initial.state();
-        let v = self.vehicle();
-        RigidState::hanging(
-            i.load_position,
-            i.load_velocity,
-            i.cable_direction,
-            i.cable_rate,
-            i.attitude,
-            v.model.ell,
-            &Vector3::from(v.airframe.tether_offset),
-            v.hover_rotor_thrust(),
-        )
-    }
-}
-
-/// Initial state; defaults are the paper's (Sec. VI).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct InitialConfig {
-    /// `p_L(0)` [m]. Default [0.5, 0, -1].
-    pub load_position: [f64; 3],
-    /// `v_L(0)` [m/s]. Default 0.
-    pub load_velocity: [f64; 3],
-    /// `n(0)`. Default [0, 0, -1] (quadrotor straight above).
-    pub cable_direction: [f64; 3],
-    /// `ω(0)` [rad/s]. Default 0.
-    pub cable_rate: [f64; 3],
-    /// Initial yaw [rad] (`R(0)` a rotation about `e3`). Default 0.
-    pub yaw: f64,
-}
-
-impl Default for InitialConfig {
-    fn default() -> Self {
-        InitialConfig {
-            load_position: [0.5, 0.0, -1.0],
-            load_velocity: [0.0; 3],
-            cable_direction: [0.0, 0.0, -1.0],
-            cable_rate: [0.0; 3],
-            yaw: 0.0,
-        }
-    }
-}
-
-impl InitialConfig {
-    pub fn state(&self) -> InitialState {
-        InitialState {
-            load_position: self.load_position.into(),
-            load_velocity: self.load_velocity.into(),
-            cable_direction: self.cable_direction.into(),
-            cable_rate: self.cable_rate.into(),
-            attitude: exp_so3(&Vector3::new(0.0, 0.0, self.yaw)),
-        }
-    }
-}
+/// The most plant steps one run may take (`duration_s / plant_dt_s`), so that no scenario runs on
+/// without end: about ten minutes of the analytic plant's closed loop (5.6 µs a step,
+/// docs/benchmarks.md).
+pub const MAX_PLANT_STEPS: f64 = 1e8;
 
 fn default_period() -> f64 {
     1e-3
@@ -379,6 +266,13 @@ impl Scenario {
                 self.control_period_s, self.plant_dt_s
             ));
         }
+        let steps = self.duration_s / self.plant_dt_s;
+        if steps > MAX_PLANT_STEPS {
+            return Err(format!(
+                "duration_s / plant_dt_s = {steps:e} plant steps; at most {MAX_PLANT_STEPS:e} are flown \
+                 in one run (lengthen plant_dt_s or shorten duration_s)"
+            ));
+        }
         let [a, b] = self.window_s;
         if !(a.is_finite() && b.is_finite() && 0.0 <= a && a < b && b <= self.duration_s + 1e-9) {
             return Err(format!(
@@ -405,22 +299,7 @@ impl Scenario {
         self.sensing.validate()?;
         self.trajectory.validate()?;
         self.criteria.validate()?;
-        let finite3 = |v: &[f64; 3]| v.iter().all(|x| x.is_finite());
-        let i = &self.initial;
-        if !(finite3(&i.load_position)
-            && finite3(&i.load_velocity)
-            && finite3(&i.cable_rate)
-            && i.yaw.is_finite())
-        {
-            return Err("initial: values must be finite".into());
-        }
-        let n = Vector3::from(i.cable_direction);
-        if !(n.iter().all(|x| x.is_finite()) && n.norm() > 1e-9) {
-            return Err(format!(
-                "initial.cable_direction must be a non-zero vector, got {:?}",
-                i.cable_direction
-            ));
-        }
+        self.initial.validate()?;
         Ok(())
     }
 

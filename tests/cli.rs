@@ -95,6 +95,47 @@ fn bad_input_exits_with_code_2_and_says_why() {
             vec!["run", "sim-lissajous", "--set", "plant_dt_s=1e-300"],
             "plant_dt_s: plant timestep 1e-300 s is outside [1e-6, 1e0] s",
         ),
+        // a run too long to end: refused by its step count
+        (
+            vec!["run", "hover", "--set", "duration_s=1e9"],
+            "duration_s / plant_dt_s = 1e12 plant steps; at most 1e8",
+        ),
+        // initial states a flight cannot start from (they used to run, reported diverged at 0 s)
+        (
+            vec![
+                "run",
+                "hover",
+                "--set",
+                "initial.load_position=[1e308,0,-1]",
+            ],
+            "initial.load_position[0] = 1e308 is outside its admissible range [-10000, 10000] m",
+        ),
+        (
+            vec![
+                "run",
+                "hover",
+                "--set",
+                "initial.cable_direction=[0,9.2e18,-1]",
+            ],
+            "initial.cable_direction[1] = 9.2e18 is outside its admissible range [-1000, 1000]",
+        ),
+        (
+            vec!["run", "hover", "--set", "initial.yaw=-1e308"],
+            "initial.yaw = -1e308 is outside its admissible range [-1000, 1000] rad",
+        ),
+        (
+            vec!["run", "hover", "--set", "initial.load_velocity=[0,0,1e3]"],
+            "initial.load_velocity[2] = 1000 is outside its admissible range [-100, 100] m/s",
+        ),
+        (
+            vec![
+                "run",
+                "hover",
+                "--set",
+                "initial.cable_direction=[0,0,1e-9]",
+            ],
+            "initial.cable_direction must be a non-zero vector",
+        ),
     ] {
         let out = qsls(&args);
         assert_eq!(out.status.code(), Some(2), "{args:?}");
@@ -181,7 +222,7 @@ fn absurd_and_negative_parameters_are_refused_with_their_admissible_range() {
     for (set, needle) in [
         (
             "plant.model.ell=1e9",
-            "plant.model: ell = 1000000000 is outside its admissible range (0, 100] m",
+            "plant.model: ell = 1e9 is outside its admissible range (0, 100] m",
         ),
         (
             "controller.model.m_l=-1",
@@ -189,7 +230,7 @@ fn absurd_and_negative_parameters_are_refused_with_their_admissible_range() {
         ),
         (
             "controller.gains.k_l=1e9",
-            "controller.gains: gain k_l = 1000000000 is outside its admissible range [0, 10000] 1/s",
+            "controller.gains: gain k_l = 1e9 is outside its admissible range [0, 10000] 1/s",
         ),
     ] {
         let out = qsls(&["run", "hover", "--set", set]);

@@ -36,20 +36,33 @@ impl Bound {
         }
     }
 
+    /// `-max ≤ v ≤ max`: positions, velocities, angles.
+    pub const fn symmetric(max: f64) -> Bound {
+        Bound {
+            min: -max,
+            min_exclusive: false,
+            max,
+        }
+    }
+
     /// Whether `v` is admissible.
     pub fn admits(&self, v: f64) -> bool {
         v.is_finite() && (v > self.min || (!self.min_exclusive && v == self.min)) && v <= self.max
     }
 
-    /// The range in interval notation, `(0, 100]`.
+    /// The range in interval notation, `(0, 100]`, `[1e-6, 1]`.
     pub fn interval(&self) -> String {
         let lo = if self.min.is_finite() {
-            format!("{}{}", if self.min_exclusive { "(" } else { "[" }, self.min)
+            format!(
+                "{}{}",
+                if self.min_exclusive { "(" } else { "[" },
+                number(self.min)
+            )
         } else {
             "(-inf".to_string()
         };
         let hi = if self.max.is_finite() {
-            format!("{}]", self.max)
+            format!("{}]", number(self.max))
         } else {
             "inf)".to_string()
         };
@@ -67,9 +80,20 @@ impl Bound {
             format!(" {unit}")
         };
         Err(format!(
-            "{name} = {v} is outside its admissible range {}{unit}",
+            "{name} = {} is outside its admissible range {}{unit}",
+            number(v),
             self.interval()
         ))
+    }
+}
+
+/// `v` as a message shows it: `0.6`, `10000`; very large and very small magnitudes in
+/// exponent form (`1e308`, `1e-6`), not as 300 digits.
+pub fn number(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-4..1e6).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
     }
 }
 

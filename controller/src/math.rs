@@ -109,14 +109,61 @@ pub fn attitude_from_quaternion(q: [f64; 4]) -> Result<Matrix3<f64>, String> {
 
 /// The quaternion `[w, x, y, z]` of a rotation matrix.
 pub fn quaternion_from_attitude(r: &Matrix3<f64>) -> [f64; 4] {
-    let q = nalgebra::UnitQuaternion::from_matrix(r);
-    [q.w, q.i, q.j, q.k]
+    match unit_quaternion_from_matrix(r) {
+        Some(q) => [q.w, q.i, q.j, q.k],
+        None => [f64::NAN; 4],
+    }
+}
+
+/// Most iterations [`unit_quaternion_from_matrix`] takes (a rotation matrix converges in a
+/// handful).
+const QUATERNION_MAX_ITER: usize = 1000;
+
+/// The unit quaternion of the rotation nearest `r`, `None` if `r` is not finite. nalgebra's
+/// `UnitQuaternion::from_matrix` iterates until it converges, which a matrix holding a NaN never
+/// does: this one is bounded.
+pub fn unit_quaternion_from_matrix(r: &Matrix3<f64>) -> Option<nalgebra::UnitQuaternion<f64>> {
+    if !r.iter().all(|x| x.is_finite()) {
+        return None;
+    }
+    Some(nalgebra::UnitQuaternion::from_matrix_eps(
+        r,
+        f64::EPSILON,
+        QUATERNION_MAX_ITER,
+        nalgebra::UnitQuaternion::identity(),
+    ))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+
+    #[test]
+    fn a_quaternion_of_a_non_finite_matrix_is_nan_and_returns() {
+        let mut r = Matrix3::identity();
+        r[(1, 2)] = f64::NAN;
+        assert!(quaternion_from_attitude(&r).iter().all(|x| x.is_nan()));
+        // a yaw whose square overflows makes a NaN attitude, which used to hang from_matrix
+        let huge = exp_so3(&Vector3::new(0.0, 0.0, -1e308));
+        assert!(quaternion_from_attitude(&huge).iter().all(|x| x.is_nan()));
+    }
+
+    #[test]
+    fn the_bounded_quaternion_matches_the_rotation_it_came_from() {
+        for phi in [
+            Vector3::new(0.3, -1.2, 2.5),
+            Vector3::new(0.0, 0.0, std::f64::consts::PI - 1e-9),
+            Vector3::new(1e-9, 0.0, 0.0),
+        ] {
+            let r = exp_so3(&phi);
+            let q = quaternion_from_attitude(&r);
+            let back = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+                q[0], q[1], q[2], q[3],
+            ));
+            assert_relative_eq!(*back.to_rotation_matrix().matrix(), r, epsilon = 1e-12);
+        }
+    }
 
     #[test]
     fn vee_inverts_skew() {

@@ -1077,6 +1077,9 @@ mod tests {
         fn initialize(&mut self) -> Result<(), String> {
             Ok(())
         }
+        fn grid(&self) -> (&'static str, f64) {
+            ("dt", 1.0)
+        }
         fn do_step(&mut self, _t: f64, _h: f64) -> Result<(), StepFailure> {
             panic!("deliberate")
         }

@@ -190,6 +190,15 @@ impl<M: FmuModel> Instance<M> {
                 "fmi2DoStep: currentCommunicationPoint {t} s does not match the FMU's time {now} s"
             ));
         }
+        let (grid, period) = self.model.grid();
+        let steps = h / period;
+        if steps > crate::model::MAX_GRID_STEPS {
+            return self.error(&format!(
+                "fmi2DoStep: communicationStepSize {h} s needs {steps:e} steps of {grid} = {period} s; \
+                 at most {:e} are taken in one fmi2DoStep (call it with a shorter step)",
+                crate::model::MAX_GRID_STEPS
+            ));
+        }
         // snap to the FMU's own time so round-off in the master's clock does not accumulate
         match self.model.do_step(now, h) {
             Ok(()) => {

@@ -59,6 +59,10 @@ pub trait FmuModel: Clone + Sized + 'static {
     fn time(&self) -> f64;
     /// `fmi2ExitInitializationMode`: freeze the fixed parameters, compute the initial outputs.
     fn initialize(&mut self) -> Result<(), String>;
+    /// The grid the model steps on inside a `fmi2DoStep`: the parameter's name and its value [s]
+    /// (`plant.dt`, `control.period`). A communication step that needs more than
+    /// [`MAX_GRID_STEPS`] of it is refused before it starts.
+    fn grid(&self) -> (&'static str, f64);
     /// `fmi2DoStep(t, h)` from the model's own time `t`.
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), StepFailure>;
     /// The model's state beyond the variables' values, as bytes of its own format.
@@ -67,6 +71,10 @@ pub trait FmuModel: Clone + Sized + 'static {
     /// initialised or not; an error says what is wrong with them.
     fn restore(values: Vec<f64>, extra: &[u8], initialized: bool) -> Result<Self, String>;
 }
+
+/// The most grid steps one `fmi2DoStep` takes ([`FmuModel::grid`]): a master that asks for more
+/// gets `fmi2Error` at once instead of a call that does not return for minutes.
+pub const MAX_GRID_STEPS: f64 = 1e6;
 
 /// Check that `vr` exists and is accessed as `kind` (enumerations as Integer).
 pub fn check_vr<B>(vars: &Variables<B>, vr: u32, kind: Kind) -> Result<usize, String> {

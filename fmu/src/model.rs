@@ -343,6 +343,9 @@ impl FmuModel for Model {
     fn initialize(&mut self) -> Result<(), String> {
         self.initialize_at(self.t0)
     }
+    fn grid(&self) -> (&'static str, f64) {
+        ("control.period", self.period())
+    }
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), StepFailure> {
         Model::do_step(self, t, h)
     }

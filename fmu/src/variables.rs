@@ -376,13 +376,19 @@ fn build() -> Variables {
         "Desired yaw psi_d",
     );
     b.list[yaw_d].bind = Some(Bind::YawD);
+    // a physical lower bound: no flight computer samples faster than 1 MHz
+    const CONTROL_PERIOD: Bound = Bound {
+        min: 1e-6,
+        min_exclusive: false,
+        max: 1e3,
+    };
     let control_period = b.real(
         "control.period",
         Parameter,
         Fixed,
         "s",
         0.001,
-        Bound::positive(1e3),
+        CONTROL_PERIOD,
         "Control period: the law is sampled on the grid startTime + k*period inside each doStep",
     );
     let invalid_input = b.choice(

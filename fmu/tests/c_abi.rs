@@ -363,7 +363,7 @@ fn non_positive_and_absurd_masses_and_cable_lengths_are_refused_with_their_range
             &inst,
             inst.set_real(&[vr as u32], &[1e9]),
             ERROR,
-            &format!("{name} = 1000000000 is outside its admissible range"),
+            &format!("{name} = 1e9 is outside its admissible range"),
         );
     }
 }

@@ -26,6 +26,5 @@ pub fn paper_rotation_from_mj_quat(q: &[f64]) -> Matrix3<f64> {
 
 /// Paper-frame rotation matrix to a MuJoCo quaternion `[w, x, y, z]`.
 pub fn mj_quat_from_paper_rotation(r: &Matrix3<f64>) -> [f64; 4] {
-    let q = UnitQuaternion::from_matrix(&flip_rotation(r));
-    [q.w, q.i, q.j, q.k]
+    controller::math::quaternion_from_attitude(&flip_rotation(r))
 }

@@ -9,8 +9,8 @@ use controller::{Command, Measurement};
 use nalgebra::Vector3;
 use qsls::disturbance::Disturbances;
 use qsls::plant::analytic::PaperPlant;
+use qsls::plant::config::PlantKind;
 use qsls::plant::{AnyPlant, ExternalForces, Plant, StepReport};
-use qsls::scenario::PlantKind;
 use qsls_fmi::description::ModelInfo;
 pub use qsls_fmi::model::{FmuModel, Phase, StepFailure};
 
@@ -74,13 +74,7 @@ impl PlantModel {
         spec.plant.airframe.validate()?;
         spec.plant.rate_loop.validate()?;
         spec.disturbance.validate()?;
-        let n = Vector3::from(spec.initial.cable_direction);
-        if !(n.norm() > 1e-9) {
-            return Err(format!(
-                "initial.cable_direction must be a non-zero vector, got {:?}",
-                spec.initial.cable_direction
-            ));
-        }
+        spec.initial.validate()?;
         Ok(spec)
     }
 
@@ -246,6 +240,9 @@ impl FmuModel for PlantModel {
         self.time = self.t0;
         self.write_outputs();
         Ok(())
+    }
+    fn grid(&self) -> (&'static str, f64) {
+        ("plant.dt", self.spec.dt)
     }
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), StepFailure> {
         self.step_to(t, h)

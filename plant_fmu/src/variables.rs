@@ -12,7 +12,7 @@ use controller::fields::{Bound, Field};
 use controller::{Choice, ModelParams};
 use mujoco_plant::{Airframe, Integrator, RateLoopParams};
 use qsls::disturbance::DisturbanceConfig;
-use qsls::scenario::{InitialConfig, PlantConfig, PlantKind};
+use qsls::plant::config::{InitialConfig, PlantConfig, PlantKind};
 pub use qsls_fmi::variables::{Builder, Causality, Kind, Variability, Variable};
 use std::sync::OnceLock;
 
@@ -326,7 +326,11 @@ fn build() -> Variables {
         &spec,
         "plant.dt",
         "s",
-        Bound::positive(1.0),
+        Bound {
+            min: mujoco_plant::vehicle::MIN_TIMESTEP_S,
+            min_exclusive: false,
+            max: mujoco_plant::vehicle::MAX_TIMESTEP_S,
+        },
         "Physics step: the plant steps on the grid startTime + k*dt inside each doStep",
         Bind::Dt,
     );
@@ -376,7 +380,7 @@ fn build() -> Variables {
         &spec,
         "initial.load_position",
         "m",
-        Bound::FINITE,
+        InitialConfig::POSITION,
         &format!("Initial load position, {frame}"),
         Bind::LoadPosition,
     );
@@ -385,7 +389,7 @@ fn build() -> Variables {
         &spec,
         "initial.load_velocity",
         "m/s",
-        Bound::FINITE,
+        InitialConfig::VELOCITY,
         &format!("Initial load velocity, {frame}"),
         Bind::LoadVelocity,
     );
@@ -394,7 +398,7 @@ fn build() -> Variables {
         &spec,
         "initial.cable_direction",
         "",
-        Bound::FINITE,
+        InitialConfig::DIRECTION,
         "Initial cable direction n (load to quadrotor; normalised on use)",
         Bind::CableDirection,
     );
@@ -403,7 +407,7 @@ fn build() -> Variables {
         &spec,
         "initial.cable_rate",
         "rad/s",
-        Bound::FINITE,
+        InitialConfig::CABLE_RATE,
         "Initial cable angular velocity",
         Bind::CableRate,
     );
@@ -412,7 +416,7 @@ fn build() -> Variables {
         &spec,
         "initial.yaw",
         "rad",
-        Bound::FINITE,
+        InitialConfig::YAW,
         "Initial yaw (R(0) a rotation about e3)",
         Bind::Yaw,
     );

@@ -224,7 +224,7 @@ fn bad_parameters_and_inputs_are_refused_with_a_log_line_and_the_host_lives() {
         (
             "model.ell",
             1e9,
-            "model.ell = 1000000000 is outside its admissible range (0, 100] m",
+            "model.ell = 1e9 is outside its admissible range (0, 100] m",
         ),
         (
             "plant.dt",

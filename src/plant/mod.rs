@@ -10,12 +10,13 @@
 //! make a control period.
 
 pub mod analytic;
+pub mod config;
 #[cfg(feature = "mujoco")]
 pub mod mujoco;
 pub mod rigid;
 
-use crate::scenario::{InitialConfig, PlantConfig, PlantKind};
 use analytic::PaperPlant;
+use config::{InitialConfig, PlantConfig, PlantKind};
 use controller::state::{StateReader, StateWriter};
 use controller::{Command, Measurement};
 pub use mujoco_plant::{ExternalForces, StepReport};

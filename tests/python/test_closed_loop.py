@@ -164,7 +164,8 @@ class Captured:
         assert needle in "\n".join(self.lines), self.lines
 
 
-@pytest.mark.parametrize("case", ["nan-command", "zero-step", "zero-mass", "negative-length", "unknown-kind", "tiny-plant-step"])
+@pytest.mark.parametrize("case", ["nan-command", "zero-step", "zero-mass", "negative-length", "unknown-kind", "tiny-plant-step",
+                                  "huge-yaw", "far-load", "huge-step"])
 def test_bad_input_to_the_plant_fmu_is_an_error_with_a_log_line_and_the_host_lives(tmp_path, case):
     c = Captured(tmp_path, case)
     f, vr = c.fmu, c.vr
@@ -175,13 +176,22 @@ def test_bad_input_to_the_plant_fmu_is_an_error_with_a_log_line_and_the_host_liv
     elif case == "unknown-kind":
         c.expect("plant.kind = 3 is not a plant (0 analytic, 1 mujoco, 2 rigid)", f.setInteger, [vr["plant.kind"]], [3])
     elif case == "tiny-plant-step":
-        # a step that would never reach the end of a doStep: refused, not flown
-        f.setReal([vr["plant.dt"]], [1e-300])
-        c.expect("plant timestep 1e-300 s is outside [1e-6, 1e0] s", f.exitInitializationMode)
+        # a step that would never reach the end of a doStep: refused when set, by name
+        c.expect("plant.dt = 1e-300 is outside its admissible range [1e-6, 1] s", f.setReal, [vr["plant.dt"]], [1e-300])
+    elif case == "huge-yaw":
+        # its attitude would not be finite (this call used to never return)
+        c.expect("initial.yaw = -1e308 is outside its admissible range [-1000, 1000] rad", f.setReal,
+                 [vr["initial.yaw"]], [-1e308])
+    elif case == "far-load":
+        c.expect("initial.load_position[1] = 1e308 is outside its admissible range [-10000, 10000] m", f.setReal,
+                 [vr["initial.load_position[1]"]], [1e308])
     else:
         f.exitInitializationMode()
         if case == "nan-command":
             c.expect("command.body_rates[2] = NaN is not finite", f.setReal, [vr["command.body_rates[2]"]], [float("nan")])
+        elif case == "huge-step":
+            # 1e7 plant steps in one call: refused at once, not flown for minutes
+            c.expect("needs 1e7 steps of plant.dt = 0.001 s; at most 1e6", f.doStep, 0.0, 1e4)
         else:
             c.expect("communicationStepSize must be positive", f.doStep, 0.0, 0.0)
     # the host lives: a fresh instance works

@@ -294,7 +294,7 @@ class Captured:
 
 
 @pytest.mark.parametrize("case", ["nan-input", "zero-mass", "zero-step", "time-mismatch", "unknown-vr",
-                                  "fixed-after-init", "out-of-order", "zero-quaternion"])
+                                  "fixed-after-init", "out-of-order", "zero-quaternion", "tiny-period", "huge-step"])
 def test_bad_input_through_fmpy_returns_a_clear_status_and_the_host_lives(fmu_path, tmp_path, case):
     c = Captured(fmu_path, tmp_path, case)
     f, vr = c.fmu, c.vr
@@ -302,6 +302,12 @@ def test_bad_input_through_fmpy_returns_a_clear_status_and_the_host_lives(fmu_pa
         f.instantiate(callbacks=c.callbacks)
         f.enterInitializationMode()
         c.expect(3, "model.m_l = 0 is outside its admissible range (0, 1000] kg", f.setReal, [vr["model.m_l"]], [0.0])
+    elif case == "tiny-period":
+        # a period no flight computer has: refused when set, by name
+        f.instantiate(callbacks=c.callbacks)
+        f.enterInitializationMode()
+        c.expect(3, "control.period = 1e-300 is outside its admissible range [1e-6, 1000] s", f.setReal,
+                 [vr["control.period"]], [1e-300])
     elif case == "out-of-order":
         f.instantiate(callbacks=c.callbacks)
         c.expect(3, "illegal call sequence", f.doStep, currentCommunicationPoint=0.0, communicationStepSize=1e-3)
@@ -314,6 +320,10 @@ def test_bad_input_through_fmpy_returns_a_clear_status_and_the_host_lives(fmu_pa
             c.expect(3, "load.velocity[2] = NaN is not finite", f.setReal, [vr["load.velocity[2]"]], [float("nan")])
         elif case == "zero-step":
             c.expect(3, "must be positive", f.doStep, currentCommunicationPoint=1e-3, communicationStepSize=0.0)
+        elif case == "huge-step":
+            # 1e7 samples in one call: refused at once, not flown for minutes
+            c.expect(3, "needs 1e7 steps of control.period = 0.001 s; at most 1e6", f.doStep,
+                     currentCommunicationPoint=1e-3, communicationStepSize=1e4)
         elif case == "time-mismatch":
             c.expect(3, "does not match", f.doStep, currentCommunicationPoint=0.5, communicationStepSize=1e-3)
         elif case == "unknown-vr":
