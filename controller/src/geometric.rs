@@ -29,7 +29,7 @@
 use crate::field;
 use crate::fields::{Bound, Field, check_fields};
 use crate::jet::VJet;
-use crate::math::{cable_state, e3, vee};
+use crate::math::{e3, vee};
 use crate::params::ModelParams;
 use crate::state::{StateReader, StateWriter};
 use crate::trajectory::TrajectoryPoint;
@@ -205,7 +205,7 @@ impl GeometricController {
     /// The three loops for one measurement; inertial frame, SI units.
     fn law(&self, m: &Measurement, r: &TrajectoryPoint) -> Result<ControlOutput, ControlError> {
         let (model, k) = (&self.params.model, &self.params.gains);
-        let (n, omega) = cable_state(m)?;
+        let (n, omega) = m.cable_state()?;
         // [SLK13]'s cable direction, quadrotor to load, and its rate (ṅ = ω × n).
         let q = -n;
         let q_dot = -omega.cross(&n);

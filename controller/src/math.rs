@@ -3,7 +3,6 @@
 //! Frame convention everywhere in this crate: the paper's inertial frame {I}, with
 //! `e3 = [0, 0, 1]` pointing **down**; gravity is `+g e3`.
 
-use crate::types::{ControlError, Measurement};
 use nalgebra::{Matrix3, Vector3};
 
 /// `e3 = [0, 0, 1]`, the inertial "down" axis (and the body z axis in {B}).
@@ -74,20 +73,6 @@ pub fn vee(m: &Matrix3<f64>) -> Vector3<f64> {
 /// use [`orthonormalize`]).
 pub fn renormalize(r: &Matrix3<f64>) -> Matrix3<f64> {
     r * (Matrix3::identity() * 3.0 - r.transpose() * r) * 0.5
-}
-
-/// Cable direction and angular velocity from measured positions and velocities, eq (2),
-/// normalised by the measured distance (so a wrongly believed `ℓ` does not bend `n` off S²):
-/// `n = (p_Q - p_L)/‖p_Q - p_L‖`, `ω = d × ḋ/‖d‖²` with `d = p_Q - p_L`.
-pub fn cable_state(m: &Measurement) -> Result<(Vector3<f64>, Vector3<f64>), ControlError> {
-    let d = m.quad_position - m.load_position;
-    let len2 = d.norm_squared();
-    if !(len2 > 1e-12) {
-        return Err(ControlError::CableDegenerate);
-    }
-    let n = d / len2.sqrt();
-    let omega = d.cross(&(m.quad_velocity - m.load_velocity)) / len2;
-    Ok((n, omega))
 }
 
 /// The rotation matrix of an attitude quaternion `[w, x, y, z]` (body to inertial), normalised;

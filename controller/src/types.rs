@@ -20,6 +20,20 @@ pub struct Measurement {
 }
 
 impl Measurement {
+    /// Cable direction and angular velocity from measured positions and velocities, eq (2),
+    /// normalised by the measured distance (so a wrongly believed `ℓ` does not bend `n` off S²):
+    /// `n = (p_Q - p_L)/‖p_Q - p_L‖`, `ω = d × ḋ/‖d‖²` with `d = p_Q - p_L`.
+    pub fn cable_state(&self) -> Result<(Vector3<f64>, Vector3<f64>), ControlError> {
+        let d = self.quad_position - self.load_position;
+        let len2 = d.norm_squared();
+        if !(len2 > 1e-12) {
+            return Err(ControlError::CableDegenerate);
+        }
+        let n = d / len2.sqrt();
+        let omega = d.cross(&(self.quad_velocity - self.load_velocity)) / len2;
+        Ok((n, omega))
+    }
+
     /// The name of the first non-finite field, if any.
     pub fn first_non_finite(&self) -> Option<&'static str> {
         // Fast path: `x * 0` is ±0 for every finite `x` and NaN otherwise, and a sum of zeros

@@ -21,7 +21,7 @@
 
 use crate::estimators::{CableLengthEstimate, LoadMassEstimate, VelocitySource};
 use crate::jet::{Jet, VJet};
-use crate::math::{cable_state, e3, project_out, wrap_angle, yaw_of};
+use crate::math::{e3, project_out, wrap_angle, yaw_of};
 use crate::params::{
     CableFeedforward, CableLengthSource, DerivativeModel, Gains, LoadMassSource, ModelParams,
     UdeParams,
@@ -815,7 +815,7 @@ impl UdeController {
     }
 
     /// The model state the law sees for a measurement, its cable state `(n, ω)`
-    /// ([`cable_state`]), and given filter states.
+    /// ([`Measurement::cable_state`]), and given filter states.
     fn model_state(
         &self,
         m: &Measurement,
@@ -848,7 +848,7 @@ impl UdeController {
         m: &Measurement,
         reference: &TrajectoryPoint,
     ) -> Result<ControlOutput, ControlError> {
-        let (n, omega) = cable_state(m)?;
+        let (n, omega) = m.cable_state()?;
         let filters = self.filters_at(t, &m.load_velocity, &n.cross(&omega))?;
         let x = self.model_state(m, (n, omega), reference, &filters);
         let r = m.attitude * e3();
