@@ -7,7 +7,7 @@
 //!
 //! This is how the controller gets `Ḟ_xd, F̈_xd, F⃛_xd, ω̇_d, ω̈_d, ṙ_d` exactly (docs/control-law.md §2):
 //! it evaluates the control law on jets of its states and extends the state jets through the
-//! model, until the outputs it needs are known (see `ude.rs`). The trajectories use the same
+//! model, until the outputs it needs are known (see `ude/mod.rs`). The trajectories use the same
 //! arithmetic to get `p_d` to its 5th derivative through `γ(t)` (Faà di Bruno by arithmetic).
 
 use nalgebra::Vector3;
