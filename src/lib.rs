@@ -12,15 +12,21 @@
 //! - [`stability`]: the sampled closed loop linearised about a hover (`qsls stability`).
 //! - [`sweep`]: many runs of one scenario with random seeds and parameters.
 //!
-//! The control law itself lives in the `controller` crate.
+//! The control law itself lives in the `controller` crate. Cargo features: `output`, `plot` and
+//! `validate` come with `app` (the command line), `sweep` with `sweep`; the rest is the
+//! simulation, which embedders take with `default-features = false`.
 
 pub mod disturbance;
+#[cfg(feature = "app")]
 pub mod output;
 pub mod plant;
+#[cfg(feature = "app")]
 pub mod plot;
 pub mod runner;
 pub mod scenario;
 pub mod sensing;
 pub mod stability;
+#[cfg(feature = "sweep")]
 pub mod sweep;
+#[cfg(feature = "app")]
 pub mod validate;

@@ -273,10 +273,17 @@ fn sweep(
         overrides: &overrides,
         seed,
     };
+    let bar = qsls::plot::progress_bar(
+        spec.indices(shard).len(),
+        true,
+        "{bar:40} {pos}/{len} runs [{elapsed} < {eta}]",
+    )
+    .map_err(Failure::Other)?;
+    let on_run = || bar.inc(1);
     if let Some(shard) = shard {
-        let (identity, timing, runs) = spec
-            .run_runs(Some(shard), true)
-            .map_err(Failure::BadInput)?;
+        let ran = spec.run_runs(Some(shard), &on_run);
+        bar.finish_and_clear();
+        let (identity, timing, runs) = ran.map_err(Failure::BadInput)?;
         let n = runs.len();
         let path = qsls::sweep::write_shard(
             &dir,
@@ -296,9 +303,10 @@ fn sweep(
         ))?;
         return Ok(ExitCode::SUCCESS);
     }
-    let s = spec.sweep(true).map_err(Failure::BadInput)?;
-    qsls::sweep::write(&dir, &s)
-        .map_err(|e| Failure::Other(format!("cannot write {}: {e}", dir.display())))?;
+    let ran = spec.sweep(&on_run);
+    bar.finish_and_clear();
+    let s = ran.map_err(Failure::BadInput)?;
+    write_sweep(&dir, &s)?;
     say(&qsls::sweep::summary_table(&s))?;
     say(&format!(
         "-> {0}/sweep.json, {0}/histogram.png\n",
@@ -307,11 +315,17 @@ fn sweep(
     Ok(ExitCode::SUCCESS)
 }
 
+/// `dir/sweep.json` and `dir/histogram.png`.
+fn write_sweep(dir: &std::path::Path, s: &qsls::sweep::Sweep) -> Result<(), Failure> {
+    qsls::sweep::write(dir, s)
+        .and_then(|()| qsls::plot::sweep_histogram(dir, s))
+        .map_err(|e| Failure::Other(format!("cannot write {}: {e}", dir.display())))
+}
+
 fn sweep_merge(dirs: &[PathBuf], out: Option<PathBuf>) -> Outcome {
     let s = qsls::sweep::merge(dirs).map_err(Failure::BadInput)?;
     let dir = out.unwrap_or_else(|| dirs[0].clone());
-    qsls::sweep::write(&dir, &s)
-        .map_err(|e| Failure::Other(format!("cannot write {}: {e}", dir.display())))?;
+    write_sweep(&dir, &s)?;
     say(&qsls::sweep::summary_table(&s))?;
     say(&format!(
         "merged {} runs -> {1}/sweep.json, {1}/histogram.png\n",

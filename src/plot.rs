@@ -3,6 +3,7 @@
 
 use crate::output::{col, columns_of};
 use crate::runner::Sample;
+use indicatif::{ProgressBar, ProgressStyle};
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -430,4 +431,74 @@ fn estimates_plot(
         ],
     )?;
     Ok(f)
+}
+
+/// A progress bar of `len` runs drawn with the indicatif `template`, or a hidden one when not
+/// `shown` (sweeps and `qsls validate`).
+pub fn progress_bar(len: usize, shown: bool, template: &str) -> Result<ProgressBar, String> {
+    let bar = if shown {
+        ProgressBar::new(len as u64)
+    } else {
+        ProgressBar::hidden()
+    };
+    bar.set_style(ProgressStyle::with_template(template).map_err(|e| e.to_string())?);
+    Ok(bar)
+}
+
+/// `dir/histogram.png`: the sweep's mean load errors of the runs that did not fail (nothing
+/// when every run failed).
+pub fn sweep_histogram(dir: &Path, s: &crate::sweep::Sweep) -> Result<(), String> {
+    let errs: Vec<f64> = s
+        .runs
+        .iter()
+        .filter(|r| !r.failed)
+        .map(|r| r.mean_load_error_m * 100.0)
+        .collect();
+    if errs.is_empty() {
+        return Ok(());
+    }
+    let (lo, hi) = errs
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        });
+    let bins = 30usize;
+    let width = ((hi - lo) / bins as f64).max(1e-9);
+    let mut counts = vec![0u32; bins];
+    for e in &errs {
+        counts[(((e - lo) / width) as usize).min(bins - 1)] += 1;
+    }
+    let path = dir.join("histogram.png");
+    let root = BitMapBackend::new(&path, (900, 500)).into_drawing_area();
+    let e = |x: DrawingAreaErrorKind<_>| x.to_string();
+    root.fill(&WHITE).map_err(e)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            format!(
+                "{}: mean load error over {} runs ({} failed)",
+                s.identity.scenario, s.stats.runs, s.stats.failures
+            ),
+            ("sans-serif", 20),
+        )
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(50)
+        .build_cartesian_2d(
+            lo..(lo + width * bins as f64),
+            0u32..(counts.iter().copied().max().unwrap_or(1) + 1),
+        )
+        .map_err(e)?;
+    chart
+        .configure_mesh()
+        .x_desc("steady-state mean load error [cm]")
+        .y_desc("runs")
+        .draw()
+        .map_err(e)?;
+    chart
+        .draw_series(counts.iter().enumerate().map(|(i, &c)| {
+            let x0 = lo + i as f64 * width;
+            Rectangle::new([(x0, 0), (x0 + width, c)], RGBColor(70, 110, 200).filled())
+        }))
+        .map_err(e)?;
+    root.present().map_err(e)
 }

@@ -3,8 +3,6 @@
 
 use crate::scenario::{self, Overrides};
 use controller::Choice;
-use indicatif::{ProgressBar, ProgressStyle};
-use plotters::prelude::*;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -222,17 +220,9 @@ pub fn stats(runs: &[SweepRun]) -> SweepStats {
     }
 }
 
-/// A progress bar of `len` runs drawn with the indicatif `template`, or a hidden one when not
-/// `shown` (sweeps and `qsls validate`).
-pub(crate) fn progress_bar(len: usize, shown: bool, template: &str) -> Result<ProgressBar, String> {
-    let bar = if shown {
-        ProgressBar::new(len as u64)
-    } else {
-        ProgressBar::hidden()
-    };
-    bar.set_style(ProgressStyle::with_template(template).map_err(|e| e.to_string())?);
-    Ok(bar)
-}
+/// Called once each time a run ends, from whichever worker thread ran it (the CLI's progress
+/// bar counts them).
+pub type OnRun<'a> = &'a (dyn Fn() + Sync);
 
 /// What a sweep is: its scenario (a built-in name or a JSON file), how many runs, the ranges each
 /// run draws from, the `--set`s and overrides applied to every run before the drawn values, and
@@ -253,7 +243,7 @@ impl SweepSpec<'_> {
     pub fn run_runs(
         &self,
         shard: Option<Shard>,
-        progress: bool,
+        on_run: OnRun,
     ) -> Result<(SweepIdentity, SweepTiming, Vec<SweepRun>), String> {
         if self.runs == 0 {
             return Err("--runs must be at least 1".into());
@@ -268,24 +258,16 @@ impl SweepSpec<'_> {
             varies: self.varies.to_vec(),
             sets: self.sets.to_vec(),
         };
-        let indices: Vec<usize> = (0..self.runs)
-            .filter(|i| shard.is_none_or(|s| i % s.count == s.index))
-            .collect();
+        let indices = self.indices(shard);
         let start = std::time::Instant::now();
-        let bar = progress_bar(
-            indices.len(),
-            progress,
-            "{bar:40} {pos}/{len} runs [{elapsed} < {eta}]",
-        )?;
         let results: Vec<Result<SweepRun, String>> = indices
             .into_par_iter()
             .map(|i| {
                 let r = self.one_run(i);
-                bar.inc(1);
+                on_run();
                 r
             })
             .collect();
-        bar.finish_and_clear();
         let out: Vec<SweepRun> = results.into_iter().collect::<Result<_, _>>()?;
         let wall = start.elapsed().as_secs_f64();
         let timing = SweepTiming {
@@ -293,6 +275,13 @@ impl SweepSpec<'_> {
             runs_per_second: out.len() as f64 / wall,
         };
         Ok((identity, timing, out))
+    }
+
+    /// The runs a shard (or the whole sweep) holds, by index.
+    pub fn indices(&self, shard: Option<Shard>) -> Vec<usize> {
+        (0..self.runs)
+            .filter(|i| shard.is_none_or(|s| i % s.count == s.index))
+            .collect()
     }
 
     /// Run `i` of the sweep: its seeds and drawn values follow from the sweep's seed and `i`
@@ -328,8 +317,8 @@ impl SweepSpec<'_> {
     }
 
     /// Run the whole sweep.
-    pub fn sweep(&self, progress: bool) -> Result<Sweep, String> {
-        let (identity, timing, runs) = self.run_runs(None, progress)?;
+    pub fn sweep(&self, on_run: OnRun) -> Result<Sweep, String> {
+        let (identity, timing, runs) = self.run_runs(None, on_run)?;
         Ok(Sweep {
             identity,
             stats: stats(&runs),
@@ -480,65 +469,12 @@ pub fn summary_table(s: &Sweep) -> String {
     )
 }
 
-/// Write `sweep.json` and `histogram.png` into `dir`.
+/// Write `sweep.json` into `dir` (`qsls::plot::sweep_histogram` draws its histogram).
 pub fn write(dir: &Path, s: &Sweep) -> Result<(), String> {
     std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
     std::fs::write(
         dir.join("sweep.json"),
         serde_json::to_string_pretty(s).map_err(|e| e.to_string())? + "\n",
     )
-    .map_err(|e| e.to_string())?;
-    let errs: Vec<f64> = s
-        .runs
-        .iter()
-        .filter(|r| !r.failed)
-        .map(|r| r.mean_load_error_m * 100.0)
-        .collect();
-    if errs.is_empty() {
-        return Ok(());
-    }
-    let (lo, hi) = errs
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
-            (a.min(x), b.max(x))
-        });
-    let bins = 30usize;
-    let width = ((hi - lo) / bins as f64).max(1e-9);
-    let mut counts = vec![0u32; bins];
-    for e in &errs {
-        counts[(((e - lo) / width) as usize).min(bins - 1)] += 1;
-    }
-    let path = dir.join("histogram.png");
-    let root = BitMapBackend::new(&path, (900, 500)).into_drawing_area();
-    let e = |x: DrawingAreaErrorKind<_>| x.to_string();
-    root.fill(&WHITE).map_err(e)?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(
-            format!(
-                "{}: mean load error over {} runs ({} failed)",
-                s.identity.scenario, s.stats.runs, s.stats.failures
-            ),
-            ("sans-serif", 20),
-        )
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(50)
-        .build_cartesian_2d(
-            lo..(lo + width * bins as f64),
-            0u32..(counts.iter().copied().max().unwrap_or(1) + 1),
-        )
-        .map_err(e)?;
-    chart
-        .configure_mesh()
-        .x_desc("steady-state mean load error [cm]")
-        .y_desc("runs")
-        .draw()
-        .map_err(e)?;
-    chart
-        .draw_series(counts.iter().enumerate().map(|(i, &c)| {
-            let x0 = lo + i as f64 * width;
-            Rectangle::new([(x0, 0), (x0 + width, c)], RGBColor(70, 110, 200).filled())
-        }))
-        .map_err(e)?;
-    root.present().map_err(e)
+    .map_err(|e| e.to_string())
 }

@@ -315,7 +315,7 @@ pub fn validate(
             }
         }
     }
-    let bar = crate::sweep::progress_bar(
+    let bar = crate::plot::progress_bar(
         jobs.len(),
         progress,
         "{bar:40} {pos}/{len} runs {msg} [{elapsed}]",

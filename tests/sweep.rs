@@ -16,7 +16,7 @@ fn sweep_is_reproducible_draws_in_range_and_counts_failures() {
             overrides: &Overrides::default(),
             seed: 3,
         }
-        .sweep(false)
+        .sweep(&|| {})
         .unwrap()
     };
     let (a, b) = (run(), run());
@@ -45,7 +45,7 @@ fn sweep_is_reproducible_draws_in_range_and_counts_failures() {
         overrides: &Overrides::default(),
         seed: 3,
     }
-    .sweep(false)
+    .sweep(&|| {})
     .unwrap();
     assert_eq!(c.stats.failures, 2);
     assert_eq!(c.stats.failed_seeds.len(), 2);
@@ -94,7 +94,7 @@ fn without_timing(s: &qsls::sweep::Sweep) -> serde_json::Value {
 /// Run shard `k` of `n` of a 10-run `sim-lissajous` sweep into `dir`.
 fn shard_of(dir: &std::path::Path, vary: &[Vary], sets: &[String], k: usize, n: usize, seed: u64) {
     let (sweep, timing, runs) = ten_runs(vary, sets, &Overrides::default(), seed)
-        .run_runs(Some(Shard::new(k, n).unwrap()), false)
+        .run_runs(Some(Shard::new(k, n).unwrap()), &|| {})
         .unwrap();
     write_shard(
         dir,
@@ -119,7 +119,7 @@ fn tmp(tag: &str) -> std::path::PathBuf {
 fn a_sweep_sharded_four_ways_and_merged_equals_the_unsharded_sweep() {
     let (vary, sets) = small();
     let whole = ten_runs(&vary, &sets, &Overrides::default(), 5)
-        .sweep(false)
+        .sweep(&|| {})
         .unwrap();
     let dir = tmp("merge");
     for k in 0..4 {
@@ -147,7 +147,7 @@ fn shards_of_diverged_runs_merge_into_the_unsharded_sweep() {
         "window_s=[4,5]".into(),
     ];
     let whole = ten_runs(&vary, &sets, &Overrides::default(), 7)
-        .sweep(false)
+        .sweep(&|| {})
         .unwrap();
     assert_eq!(whole.stats.failures, 10);
     assert!(whole.runs.iter().any(|r| r.mean_load_error_m.is_nan()));
@@ -207,7 +207,7 @@ fn zero_runs_is_an_error_and_a_bad_shard_is_refused() {
         overrides: &Overrides::default(),
         seed: 1,
     }
-    .sweep(false)
+    .sweep(&|| {})
     .unwrap_err();
     assert!(e.contains("--runs must be at least 1"), "{e}");
     for bad in ["4/4", "1", "a/b", "0/0"] {
