@@ -90,7 +90,7 @@ fn metric(s: &Summary, name: &str) -> Option<f64> {
     serde_json::to_value(s).ok()?.get(name)?.as_f64()
 }
 
-/// Scenario-specific criteria (issue 5): strikes damped, wind estimated with its sign.
+/// Scenario-specific criteria: strikes damped, wind estimated with its sign.
 fn checks(s: &Scenario, out: &RunOutput) -> Vec<Check> {
     let mut c = Vec::new();
     let k = &s.criteria;

@@ -1,5 +1,5 @@
 //! The paper's simulation results (Sec. VI) held by the analytic plant: each test runs a
-//! built-in scenario and checks the bounds against the paper's figures.
+//! built-in scenario and checks it against bounds set from the paper's figures.
 
 use qsls::runner::Summary;
 use qsls::scenario;

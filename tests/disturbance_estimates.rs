@@ -72,3 +72,72 @@ fn the_disturbance_aware_model_halves_the_brownian_error() {
         assert!(free / aware > 1.5, "{name}: {free} / {aware}");
     }
 }
+
+fn summary(name: &str, sets: &[&str]) -> qsls::runner::Summary {
+    run(name, sets).summary
+}
+
+/// An uncertain load mass (docs/control-law.md §4.3), the law flying with the told mass
+/// (`options.load_mass = told`): told 0.03 kg, the law with the disturbance-free derivative
+/// model at the paper's bandwidth (`k_L = k_C = 10`) diverges on the disturbance-free Lissajous
+/// with a true 0.075 kg and flies at half the bandwidth; the disturbance-aware model flies at the
+/// paper's bandwidth up to a load five times heavier than believed. With the load mass estimated
+/// (the default, §10) the default law flies both loads to under 1 mm.
+#[test]
+fn the_disturbance_aware_model_tolerates_a_load_five_times_heavier_than_believed() {
+    let told = "controller.model.m_l=0.03";
+    let free = "controller.kind=\"ude-disturbance-free\"";
+    for (true_m_l, bound) in [("0.075", 1e-3), ("0.15", 1e-3)] {
+        let estimated = summary(
+            "sim-lissajous-nodist",
+            &[told, &format!("plant.model.m_l={true_m_l}")],
+        );
+        assert!(
+            !estimated.diverged && estimated.mean_load_error_m < bound,
+            "with the mass estimated, true {true_m_l} kg: {:?} {} m",
+            estimated.divergence_reason,
+            estimated.mean_load_error_m
+        );
+    }
+    let fixed_mass = "controller.options.load_mass=\"told\"";
+    let free_10 = summary(
+        "sim-lissajous-nodist",
+        &[told, fixed_mass, free, "plant.model.m_l=0.075"],
+    );
+    assert!(
+        free_10.diverged,
+        "k = 10 flew: {} m",
+        free_10.mean_load_error_m
+    );
+    let slow = [
+        told,
+        fixed_mass,
+        free,
+        "plant.model.m_l=0.075",
+        "controller.gains.k_l=5",
+        "controller.gains.k_c=5",
+    ];
+    let free_5 = summary("sim-lissajous-nodist", &slow);
+    assert!(!free_5.diverged, "{:?}", free_5.divergence_reason);
+    assert!(
+        free_5.mean_load_error_m < 0.01,
+        "k = 5: {} m",
+        free_5.mean_load_error_m
+    );
+    for (true_m_l, bound) in [("0.075", 0.015), ("0.15", 0.04)] {
+        let aware = summary(
+            "sim-lissajous-nodist",
+            &[told, fixed_mass, &format!("plant.model.m_l={true_m_l}")],
+        );
+        assert!(
+            !aware.diverged,
+            "true {true_m_l} kg: {:?}",
+            aware.divergence_reason
+        );
+        assert!(
+            aware.mean_load_error_m < bound,
+            "true {true_m_l} kg: {} m",
+            aware.mean_load_error_m
+        );
+    }
+}
