@@ -157,6 +157,15 @@ enum Failure {
     Other(String),
 }
 
+impl Failure {
+    fn bad(e: impl std::fmt::Display) -> Failure {
+        Failure::BadInput(e.to_string())
+    }
+    fn other(e: impl std::fmt::Display) -> Failure {
+        Failure::Other(e.to_string())
+    }
+}
+
 type Outcome = Result<ExitCode, Failure>;
 
 fn main() -> ExitCode {
@@ -234,7 +243,7 @@ fn say(text: &str) -> Result<(), Failure> {
 
 fn list() -> Outcome {
     for name in scenario::builtin_names() {
-        let s = scenario::load(name, &[]).map_err(Failure::Other)?;
+        let s = scenario::load(name, &[]).map_err(Failure::other)?;
         say(&format!("{name:24} {}\n", s.description))?;
     }
     Ok(ExitCode::SUCCESS)
@@ -242,7 +251,7 @@ fn list() -> Outcome {
 
 fn validate(out: &Path, fly: Fly, compare: bool) -> Outcome {
     let report =
-        qsls::validate::validate(out, &fly.overrides(), compare, true).map_err(Failure::Other)?;
+        qsls::validate::validate(out, &fly.overrides(), compare, true).map_err(Failure::other)?;
     say(&qsls::validate::table(&report))?;
     say(&format!("report: {}\n", out.join("report.md").display()))?;
     Ok(if report.all_ran() {
@@ -278,12 +287,12 @@ fn sweep(
         true,
         "{bar:40} {pos}/{len} runs [{elapsed} < {eta}]",
     )
-    .map_err(Failure::Other)?;
+    .map_err(Failure::other)?;
     let on_run = || bar.inc(1);
     if let Some(shard) = shard {
         let ran = spec.run_runs(Some(shard), &on_run);
         bar.finish_and_clear();
-        let (identity, timing, runs) = ran.map_err(Failure::BadInput)?;
+        let (identity, timing, runs) = ran.map_err(Failure::bad)?;
         let n = runs.len();
         let path = qsls::sweep::write_shard(
             &dir,
@@ -294,7 +303,7 @@ fn sweep(
                 runs,
             },
         )
-        .map_err(Failure::Other)?;
+        .map_err(Failure::other)?;
         say(&format!(
             "shard {} of {}: {n} runs -> {}\n",
             shard.index,
@@ -305,7 +314,7 @@ fn sweep(
     }
     let ran = spec.sweep(&on_run);
     bar.finish_and_clear();
-    let s = ran.map_err(Failure::BadInput)?;
+    let s = ran.map_err(Failure::bad)?;
     write_sweep(&dir, &s)?;
     say(&qsls::sweep::summary_table(&s))?;
     say(&format!(
@@ -318,12 +327,13 @@ fn sweep(
 /// `dir/sweep.json` and `dir/histogram.png`.
 fn write_sweep(dir: &std::path::Path, s: &qsls::sweep::Sweep) -> Result<(), Failure> {
     qsls::sweep::write(dir, s)
+        .map_err(|e| e.to_string())
         .and_then(|()| qsls::plot::sweep_histogram(dir, s))
         .map_err(|e| Failure::Other(format!("cannot write {}: {e}", dir.display())))
 }
 
 fn sweep_merge(dirs: &[PathBuf], out: Option<PathBuf>) -> Outcome {
-    let s = qsls::sweep::merge(dirs).map_err(Failure::BadInput)?;
+    let s = qsls::sweep::merge(dirs).map_err(Failure::bad)?;
     let dir = out.unwrap_or_else(|| dirs[0].clone());
     write_sweep(&dir, &s)?;
     say(&qsls::sweep::summary_table(&s))?;
@@ -359,7 +369,7 @@ fn plot(dir: &Path) -> Outcome {
         .map_or_else(|| dir.display().to_string(), |s| s.scenario.clone());
     let files = qsls::plot::Table::read_csv(&dir.join("timeseries.csv"))
         .and_then(|t| qsls::plot::plot_run(&t, window, &title, dir, None))
-        .map_err(Failure::BadInput)?;
+        .map_err(Failure::bad)?;
     for f in files {
         say(&format!("wrote {}\n", f.display()))?;
     }
@@ -367,7 +377,7 @@ fn plot(dir: &Path) -> Outcome {
 }
 
 fn mjcf(out: &Path, which: &str, sets: &[String]) -> Outcome {
-    let s = scenario::load(which, sets).map_err(Failure::BadInput)?;
+    let s = scenario::load(which, sets).map_err(Failure::bad)?;
     let v = s.plant.vehicle();
     let write = || -> std::io::Result<()> {
         std::fs::create_dir_all(out)?;
@@ -386,8 +396,8 @@ fn mjcf(out: &Path, which: &str, sets: &[String]) -> Outcome {
 }
 
 fn stability(which: &str, sets: &[String], fly: Fly, json: bool) -> Outcome {
-    let s = scenario::load_with(which, sets, &fly.overrides()).map_err(Failure::BadInput)?;
-    let report = qsls::stability::analyse(&s).map_err(Failure::BadInput)?;
+    let s = scenario::load_with(which, sets, &fly.overrides()).map_err(Failure::bad)?;
+    let report = qsls::stability::analyse(&s).map_err(Failure::bad)?;
     if json {
         let text =
             serde_json::to_string_pretty(&report).map_err(|e| Failure::Other(e.to_string()))?;
@@ -403,8 +413,8 @@ fn stability(which: &str, sets: &[String], fly: Fly, json: bool) -> Outcome {
 }
 
 fn run(which: &str, out: Option<PathBuf>, sets: &[String], fly: Fly, log_every: usize) -> Outcome {
-    let s = scenario::load_with(which, sets, &fly.overrides()).map_err(Failure::BadInput)?;
-    let run = s.run().map_err(Failure::BadInput)?;
+    let s = scenario::load_with(which, sets, &fly.overrides()).map_err(Failure::bad)?;
+    let run = s.run().map_err(Failure::bad)?;
     let dir = out.unwrap_or_else(|| PathBuf::from("out").join(&s.name));
     qsls::output::write_run(&dir, &run, log_every)
         .map_err(|e| Failure::Other(format!("cannot write to {}: {e}", dir.display())))?;

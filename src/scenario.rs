@@ -3,7 +3,7 @@
 
 use crate::disturbance::{DisturbanceConfig, Disturbances};
 pub use crate::plant::config::{InitialConfig, PlantConfig, PlantKind};
-use crate::plant::{AnyPlant, Plant};
+use crate::plant::{AnyPlant, Plant, PlantError};
 use crate::runner::{ClosedLoop, RunConfig, RunLabels, RunOutput};
 use crate::sensing::{SensingConfig, Sensor};
 use controller::fields::Bound;
@@ -13,6 +13,47 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 include!(concat!(env!("OUT_DIR"), "/scenarios.rs"));
+
+/// Why a scenario could not be loaded. Every message names what is wrong and where; the CLI
+/// exits with code 2 for each.
+#[derive(Debug, thiserror::Error)]
+pub enum ScenarioError {
+    /// Neither a built-in name nor a file.
+    #[error("no scenario named '{name}' and no such file (built-in: {builtin})")]
+    NotFound { name: String, builtin: String },
+    #[error("cannot read {path}: {source}")]
+    Read {
+        path: String,
+        source: std::io::Error,
+    },
+    /// An error in the scenario `origin` (`built-in scenario 'hover'`, `file x.json`).
+    #[error("{origin}: {source}")]
+    In {
+        origin: String,
+        source: Box<ScenarioError>,
+    },
+    /// The JSON does not describe a scenario: at `path` (`controller.gains.k_x`).
+    #[error("at '{path}': {message}")]
+    Json { path: String, message: String },
+    /// The same, once the `--set`s were applied.
+    #[error("after --set, at '{path}': {message}")]
+    JsonAfterSet { path: String, message: String },
+    #[error("--set '{set}': expected key=value")]
+    SetSyntax { set: String },
+    /// A `--set` key that is no field: `reason` says where the path ends.
+    #[error("unknown key '{key}': {reason}")]
+    UnknownKey { key: String, reason: String },
+    /// A value outside its admissible range or inconsistent with another; the message names
+    /// the field and the range.
+    #[error("{0}")]
+    Invalid(String),
+}
+
+impl From<String> for ScenarioError {
+    fn from(message: String) -> Self {
+        ScenarioError::Invalid(message)
+    }
+}
 
 /// The most plant steps one run may take (`duration_s / plant_dt_s`), so that no scenario runs on
 /// without end: about ten minutes of the analytic plant's closed loop (5.6 µs a step,
@@ -155,23 +196,28 @@ pub fn builtin_names() -> Vec<&'static str> {
 }
 
 /// A scenario from a built-in name or a file path, with `key=value` overrides applied.
-pub fn load(name_or_path: &str, sets: &[String]) -> Result<Scenario, String> {
+pub fn load(name_or_path: &str, sets: &[String]) -> Result<Scenario, ScenarioError> {
     let (text, origin) = if let Some((_, text)) = BUILTIN.iter().find(|(n, _)| *n == name_or_path) {
         (
             text.to_string(),
             format!("built-in scenario '{name_or_path}'"),
         )
     } else if std::path::Path::new(name_or_path).is_file() {
-        let text = std::fs::read_to_string(name_or_path)
-            .map_err(|e| format!("cannot read {name_or_path}: {e}"))?;
+        let text = std::fs::read_to_string(name_or_path).map_err(|source| ScenarioError::Read {
+            path: name_or_path.to_string(),
+            source,
+        })?;
         (text, format!("file {name_or_path}"))
     } else {
-        return Err(format!(
-            "no scenario named '{name_or_path}' and no such file (built-in: {})",
-            builtin_names().join(", ")
-        ));
+        return Err(ScenarioError::NotFound {
+            name: name_or_path.to_string(),
+            builtin: builtin_names().join(", "),
+        });
     };
-    parse(&text, sets).map_err(|e| format!("{origin}: {e}"))
+    parse(&text, sets).map_err(|e| ScenarioError::In {
+        origin,
+        source: Box::new(e),
+    })
 }
 
 /// [`load`], then the typed `overrides`.
@@ -179,37 +225,45 @@ pub fn load_with(
     name_or_path: &str,
     sets: &[String],
     overrides: &Overrides,
-) -> Result<Scenario, String> {
+) -> Result<Scenario, ScenarioError> {
     let mut s = load(name_or_path, sets)?;
     overrides.apply(&mut s);
     Ok(s)
 }
 
 /// Parse scenario JSON and apply overrides.
-pub fn parse(text: &str, sets: &[String]) -> Result<Scenario, String> {
+pub fn parse(text: &str, sets: &[String]) -> Result<Scenario, ScenarioError> {
     let de = &mut serde_json::Deserializer::from_str(text);
-    let base: Scenario = serde_path_to_error::deserialize(de)
-        .map_err(|e| format!("at '{}': {}", e.path(), e.inner()))?;
+    let base: Scenario = serde_path_to_error::deserialize(de).map_err(|e| ScenarioError::Json {
+        path: e.path().to_string(),
+        message: e.inner().to_string(),
+    })?;
     if sets.is_empty() {
         base.validate()?;
         return Ok(base);
     }
     // Overrides act on the scenario with every default written out, so every field has a path.
-    let mut value = serde_json::to_value(&base).map_err(|e| e.to_string())?;
+    let mut value =
+        serde_json::to_value(&base).map_err(|e| ScenarioError::Invalid(e.to_string()))?;
     for set in sets {
         apply_set(&mut value, set)?;
     }
-    let s: Scenario = serde_path_to_error::deserialize(value)
-        .map_err(|e| format!("after --set, at '{}': {}", e.path(), e.inner()))?;
+    let s: Scenario =
+        serde_path_to_error::deserialize(value).map_err(|e| ScenarioError::JsonAfterSet {
+            path: e.path().to_string(),
+            message: e.inner().to_string(),
+        })?;
     s.validate()?;
     Ok(s)
 }
 
 /// Apply one `dotted.key=value` (value parsed as JSON, else taken as a string).
-pub fn apply_set(root: &mut Value, set: &str) -> Result<(), String> {
+pub fn apply_set(root: &mut Value, set: &str) -> Result<(), ScenarioError> {
     let (key, raw) = set
         .split_once('=')
-        .ok_or_else(|| format!("--set '{set}': expected key=value"))?;
+        .ok_or_else(|| ScenarioError::SetSyntax {
+            set: set.to_string(),
+        })?;
     let key = key.trim();
     let new: Value =
         serde_json::from_str(raw.trim()).unwrap_or_else(|_| Value::String(raw.trim().to_string()));
@@ -220,25 +274,33 @@ pub fn apply_set(root: &mut Value, set: &str) -> Result<(), String> {
         node = match node {
             Value::Object(map) => {
                 let known: Vec<String> = map.keys().cloned().collect();
-                map.get_mut(*part).ok_or_else(|| {
-                    format!(
-                        "unknown key '{key}': '{}' has no field '{part}' (fields: {})",
-                        if here.is_empty() { "scenario" } else { &here },
-                        known.join(", ")
-                    )
-                })?
+                map.get_mut(*part)
+                    .ok_or_else(|| ScenarioError::UnknownKey {
+                        key: key.to_string(),
+                        reason: format!(
+                            "'{}' has no field '{part}' (fields: {})",
+                            if here.is_empty() { "scenario" } else { &here },
+                            known.join(", ")
+                        ),
+                    })?
             }
             Value::Array(items) => {
                 let len = items.len();
                 part.parse::<usize>()
                     .ok()
                     .and_then(|idx| items.get_mut(idx))
-                    .ok_or_else(|| format!("unknown key '{key}': '{here}' is a list of {len}; '{part}' is not an index into it"))?
+                    .ok_or_else(|| ScenarioError::UnknownKey {
+                        key: key.to_string(),
+                        reason: format!(
+                            "'{here}' is a list of {len}; '{part}' is not an index into it"
+                        ),
+                    })?
             }
             _ => {
-                return Err(format!(
-                    "unknown key '{key}': '{here}' is a value, not a group"
-                ));
+                return Err(ScenarioError::UnknownKey {
+                    key: key.to_string(),
+                    reason: format!("'{here}' is a value, not a group"),
+                });
             }
         };
     }
@@ -248,7 +310,11 @@ pub fn apply_set(root: &mut Value, set: &str) -> Result<(), String> {
 
 impl Scenario {
     /// Checks the values serde cannot: each error names the field.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        self.check().map_err(ScenarioError::Invalid)
+    }
+
+    fn check(&self) -> Result<(), String> {
         for (name, v) in [
             ("duration_s", self.duration_s),
             ("control_period_s", self.control_period_s),
@@ -318,7 +384,7 @@ impl Scenario {
         self.plant.rigid_initial_state(&self.initial)
     }
 
-    pub fn build_plant(&self) -> Result<Box<dyn Plant>, String> {
+    pub fn build_plant(&self) -> Result<Box<dyn Plant>, PlantError> {
         Ok(Box::new(AnyPlant::build(
             &self.plant,
             &self.initial,
@@ -348,7 +414,7 @@ impl Scenario {
     }
 
     /// Run the scenario in memory (an error if the plant cannot be built).
-    pub fn run(&self) -> Result<RunOutput, String> {
+    pub fn run(&self) -> Result<RunOutput, PlantError> {
         let mut plant = self.build_plant()?;
         let mut controller = self.law_spec().build();
         let trajectory = self.trajectory.build();

@@ -1,13 +1,51 @@
 //! `qsls sweep`: one scenario, many runs with random disturbance seeds and parameters drawn
 //! uniformly in given ranges, in parallel; statistics, failures with their seeds, a histogram.
 
-use crate::scenario::{self, Overrides};
+use crate::plant::PlantError;
+use crate::scenario::{self, Overrides, ScenarioError};
 use controller::Choice;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
+
+/// Why a sweep could not run, be written or be merged.
+#[derive(Debug, thiserror::Error)]
+pub enum SweepError {
+    /// A `--vary` that is no `key=lo..hi` with finite `lo <= hi`.
+    #[error("--vary '{spec}': {reason}")]
+    Vary { spec: String, reason: String },
+    /// A shard that is no `K/N` with `0 <= K < N`, or a cluster environment that names none.
+    #[error("{0}")]
+    Shard(String),
+    #[error("--runs must be at least 1")]
+    NoRuns,
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    #[error(transparent)]
+    Plant(#[from] PlantError),
+    /// A file or folder that could not be read, created or written (`what`: `read`, ...).
+    #[error("cannot {what} {path}: {source}")]
+    Io {
+        what: &'static str,
+        path: std::path::PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{path}: not a sweep shard: {source}")]
+    NotAShard {
+        path: std::path::PathBuf,
+        source: serde_json::Error,
+    },
+    /// Shards that do not make one sweep: of different sweeps, missing, twice, too few runs.
+    #[error("{0}")]
+    Shards(String),
+}
+
+fn io(what: &'static str, path: &Path) -> impl FnOnce(std::io::Error) -> SweepError {
+    let path = path.to_path_buf();
+    move |source| SweepError::Io { what, path, source }
+}
 
 /// `key=lo..hi`: draw `key` uniformly in `[lo, hi]`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -18,22 +56,26 @@ pub struct Vary {
 }
 
 impl std::str::FromStr for Vary {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
+    type Err = SweepError;
+    fn from_str(s: &str) -> Result<Self, SweepError> {
+        let bad = |reason: String| SweepError::Vary {
+            spec: s.to_string(),
+            reason,
+        };
         let (key, range) = s
             .split_once('=')
-            .ok_or(format!("--vary '{s}': expected key=lo..hi"))?;
+            .ok_or_else(|| bad("expected key=lo..hi".into()))?;
         let (lo, hi) = range
             .split_once("..")
-            .ok_or(format!("--vary '{s}': expected a range lo..hi"))?;
+            .ok_or_else(|| bad("expected a range lo..hi".into()))?;
         let num = |x: &str| {
             x.trim()
                 .parse::<f64>()
-                .map_err(|_| format!("--vary '{s}': '{x}' is not a number"))
+                .map_err(|_| bad(format!("'{x}' is not a number")))
         };
         let (lo, hi) = (num(lo)?, num(hi)?);
         if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
-            return Err(format!("--vary '{s}': need finite lo <= hi"));
+            return Err(bad("need finite lo <= hi".into()));
         }
         Ok(Vary {
             key: key.trim().to_string(),
@@ -123,10 +165,14 @@ pub struct Shard {
 }
 
 impl std::str::FromStr for Shard {
-    type Err = String;
+    type Err = SweepError;
     /// `K/N`, `0 <= K < N`.
-    fn from_str(s: &str) -> Result<Self, String> {
-        let bad = || format!("--shard '{s}': expected K/N with 0 <= K < N, e.g. 0/4");
+    fn from_str(s: &str) -> Result<Self, SweepError> {
+        let bad = || {
+            SweepError::Shard(format!(
+                "--shard '{s}': expected K/N with 0 <= K < N, e.g. 0/4"
+            ))
+        };
         let (k, n) = s.split_once('/').ok_or_else(bad)?;
         let (index, count) = (
             k.trim().parse::<usize>().map_err(|_| bad())?,
@@ -137,9 +183,11 @@ impl std::str::FromStr for Shard {
 }
 
 impl Shard {
-    pub fn new(index: usize, count: usize) -> Result<Self, String> {
+    pub fn new(index: usize, count: usize) -> Result<Self, SweepError> {
         if count == 0 || index >= count {
-            return Err(format!("shard {index} of {count}: need 0 <= K < N"));
+            return Err(SweepError::Shard(format!(
+                "shard {index} of {count}: need 0 <= K < N"
+            )));
         }
         Ok(Shard { index, count })
     }
@@ -147,7 +195,11 @@ impl Shard {
     /// The shard a cluster's job array gives this process: `SLURM_ARRAY_TASK_ID` and
     /// `SLURM_ARRAY_TASK_COUNT` (Slurm), or `JOB_COMPLETION_INDEX` (a Kubernetes Indexed Job)
     /// with `QSLS_SHARD_COUNT` (set in the manifest to its `completions`).
-    pub fn from_env() -> Result<Self, String> {
+    pub fn from_env() -> Result<Self, SweepError> {
+        Self::env_shard().map_err(SweepError::Shard)?
+    }
+
+    fn env_shard() -> Result<Result<Self, SweepError>, String> {
         let var = |k: &str| std::env::var(k).ok();
         let num = |k: &str, v: String| {
             v.trim()
@@ -173,7 +225,7 @@ impl Shard {
                 return Err("--shard-from-env: neither SLURM_ARRAY_TASK_ID nor JOB_COMPLETION_INDEX is set".into());
             }
         };
-        Shard::new(index, count)
+        Ok(Shard::new(index, count))
     }
 
     /// `sweep-shard-K-of-N.json`.
@@ -244,9 +296,9 @@ impl SweepSpec<'_> {
         &self,
         shard: Option<Shard>,
         on_run: OnRun,
-    ) -> Result<(SweepIdentity, SweepTiming, Vec<SweepRun>), String> {
+    ) -> Result<(SweepIdentity, SweepTiming, Vec<SweepRun>), SweepError> {
         if self.runs == 0 {
-            return Err("--runs must be at least 1".into());
+            return Err(SweepError::NoRuns);
         }
         let base = scenario::load_with(self.scenario, self.sets, self.overrides)?;
         let identity = SweepIdentity {
@@ -260,7 +312,7 @@ impl SweepSpec<'_> {
         };
         let indices = self.indices(shard);
         let start = std::time::Instant::now();
-        let results: Vec<Result<SweepRun, String>> = indices
+        let results: Vec<Result<SweepRun, SweepError>> = indices
             .into_par_iter()
             .map(|i| {
                 let r = self.one_run(i);
@@ -286,7 +338,7 @@ impl SweepSpec<'_> {
 
     /// Run `i` of the sweep: its seeds and drawn values follow from the sweep's seed and `i`
     /// alone.
-    fn one_run(&self, i: usize) -> Result<SweepRun, String> {
+    fn one_run(&self, i: usize) -> Result<SweepRun, SweepError> {
         let seed = self.seed.wrapping_mul(1_000_003).wrapping_add(i as u64);
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let values: Vec<f64> = self
@@ -317,7 +369,7 @@ impl SweepSpec<'_> {
     }
 
     /// Run the whole sweep.
-    pub fn sweep(&self, on_run: OnRun) -> Result<Sweep, String> {
+    pub fn sweep(&self, on_run: OnRun) -> Result<Sweep, SweepError> {
         let (identity, timing, runs) = self.run_runs(None, on_run)?;
         Ok(Sweep {
             identity,
@@ -329,25 +381,27 @@ impl SweepSpec<'_> {
 }
 
 /// Write one shard's `sweep-shard-K-of-N.json` into `dir`; returns its path.
-pub fn write_shard(dir: &Path, s: &SweepShard) -> Result<std::path::PathBuf, String> {
-    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+pub fn write_shard(dir: &Path, s: &SweepShard) -> Result<std::path::PathBuf, SweepError> {
+    std::fs::create_dir_all(dir).map_err(io("create", dir))?;
     let path = dir.join(s.shard.file_name());
-    std::fs::write(
-        &path,
-        serde_json::to_string_pretty(s).map_err(|e| e.to_string())? + "\n",
-    )
-    .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    write_json(&path, s)?;
     Ok(path)
+}
+
+/// `value` as pretty JSON into `path`.
+fn write_json(path: &Path, value: &impl Serialize) -> Result<(), SweepError> {
+    let text = serde_json::to_string_pretty(value).map_err(std::io::Error::other);
+    text.and_then(|t| std::fs::write(path, t + "\n"))
+        .map_err(io("write", path))
 }
 
 /// Merge the shards found in `dirs` (every `sweep-shard-*.json`) into the sweep they are parts
 /// of. Refused, naming the file: shards of different sweeps (scenario, seed, ranges, runs, N),
 /// a shard missing, a shard twice.
-pub fn merge(dirs: &[std::path::PathBuf]) -> Result<Sweep, String> {
+pub fn merge(dirs: &[std::path::PathBuf]) -> Result<Sweep, SweepError> {
     let mut shards: Vec<(std::path::PathBuf, SweepShard)> = Vec::new();
     for dir in dirs {
-        let entries =
-            std::fs::read_dir(dir).map_err(|e| format!("cannot read {}: {e}", dir.display()))?;
+        let entries = std::fs::read_dir(dir).map_err(io("read", dir))?;
         let mut paths: Vec<_> = entries
             .filter_map(|e| e.ok().map(|e| e.path()))
             .filter(|p| {
@@ -358,21 +412,23 @@ pub fn merge(dirs: &[std::path::PathBuf]) -> Result<Sweep, String> {
             .collect();
         paths.sort();
         for p in paths {
-            let text = std::fs::read_to_string(&p)
-                .map_err(|e| format!("cannot read {}: {e}", p.display()))?;
-            let shard: SweepShard = serde_json::from_str(&text)
-                .map_err(|e| format!("{}: not a sweep shard: {e}", p.display()))?;
+            let text = std::fs::read_to_string(&p).map_err(io("read", &p))?;
+            let shard: SweepShard =
+                serde_json::from_str(&text).map_err(|source| SweepError::NotAShard {
+                    path: p.clone(),
+                    source,
+                })?;
             shards.push((p, shard));
         }
     }
     let Some((first_path, first)) = shards.first() else {
-        return Err(format!(
+        return Err(SweepError::Shards(format!(
             "no sweep-shard-*.json in {}",
             dirs.iter()
                 .map(|d| d.display().to_string())
                 .collect::<Vec<_>>()
                 .join(", ")
-        ));
+        )));
     };
     let (identity, count) = (first.sweep.clone(), first.shard.count);
     let mut seen: Vec<Option<&std::path::PathBuf>> = vec![None; count];
@@ -399,20 +455,20 @@ pub fn merge(dirs: &[std::path::PathBuf]) -> Result<Sweep, String> {
                 };
                 format!("another {field}")
             };
-            return Err(format!(
+            return Err(SweepError::Shards(format!(
                 "{} is a shard of a different sweep than {} ({what})",
                 p.display(),
                 first_path.display()
-            ));
+            )));
         }
         match seen[s.shard.index] {
             Some(other) => {
-                return Err(format!(
+                return Err(SweepError::Shards(format!(
                     "shard {} of {count} twice: {} and {}",
                     s.shard.index,
                     other.display(),
                     p.display()
-                ));
+                )));
             }
             None => seen[s.shard.index] = Some(p),
         }
@@ -422,17 +478,20 @@ pub fn merge(dirs: &[std::path::PathBuf]) -> Result<Sweep, String> {
         .map(|k| Shard { index: k, count }.file_name())
         .collect();
     if !missing.is_empty() {
-        return Err(format!("missing shard(s): {}", missing.join(", ")));
+        return Err(SweepError::Shards(format!(
+            "missing shard(s): {}",
+            missing.join(", ")
+        )));
     }
     let mut runs: Vec<SweepRun> = shards.iter().flat_map(|(_, s)| s.runs.clone()).collect();
     runs.sort_by_key(|r| r.index);
     if runs.len() != identity.runs || runs.iter().enumerate().any(|(i, r)| r.index != i) {
-        return Err(format!(
+        return Err(SweepError::Shards(format!(
             "the shards hold {} runs, not the sweep's {} (indices 0..{})",
             runs.len(),
             identity.runs,
             identity.runs
-        ));
+        )));
     }
     let wall: f64 = shards.iter().map(|(_, s)| s.timing.wall_time_s).sum();
     Ok(Sweep {
@@ -470,11 +529,7 @@ pub fn summary_table(s: &Sweep) -> String {
 }
 
 /// Write `sweep.json` into `dir` (`qsls::plot::sweep_histogram` draws its histogram).
-pub fn write(dir: &Path, s: &Sweep) -> Result<(), String> {
-    std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
-    std::fs::write(
-        dir.join("sweep.json"),
-        serde_json::to_string_pretty(s).map_err(|e| e.to_string())? + "\n",
-    )
-    .map_err(|e| e.to_string())
+pub fn write(dir: &Path, s: &Sweep) -> Result<(), SweepError> {
+    std::fs::create_dir_all(dir).map_err(io("create", dir))?;
+    write_json(&dir.join("sweep.json"), s)
 }

@@ -294,7 +294,7 @@ pub fn validate(
 ) -> Result<Report, String> {
     let mut jobs: Vec<(Scenario, Role)> = Vec::new();
     for name in names() {
-        let s = scenario::load_with(name, &[], overrides)?;
+        let s = scenario::load_with(name, &[], overrides).map_err(|e| e.to_string())?;
         jobs.push((s.clone(), Role::Main));
         if s.plant.kind == PlantKind::Mujoco {
             let mut r = s.clone();
@@ -309,7 +309,8 @@ pub fn validate(
             }
             if s.controller.kind == LawKind::Ude {
                 for (i, (_, set)) in VARIANTS.iter().enumerate() {
-                    let r = scenario::load_with(name, &[set.to_string()], overrides)?;
+                    let r = scenario::load_with(name, &[set.to_string()], overrides)
+                        .map_err(|e| e.to_string())?;
                     jobs.push((r, Role::Variant(i)));
                 }
             }
@@ -323,7 +324,7 @@ pub fn validate(
     let results: Vec<Result<(Scenario, Role, RunOutput), String>> = jobs
         .into_par_iter()
         .map(|(s, role)| {
-            let run = s.run()?;
+            let run = s.run().map_err(|e| e.to_string())?;
             bar.inc(1);
             bar.set_message(s.name.clone());
             Ok((s, role, run))

@@ -1,7 +1,7 @@
 //! Scenarios as data: every built-in parses, overrides work, and bad input is a clear error.
 
 use controller::TrajectorySpec;
-use qsls::scenario;
+use qsls::scenario::{self, ScenarioError};
 
 fn sets(v: &[&str]) -> Vec<String> {
     v.iter().map(|s| s.to_string()).collect()
@@ -50,6 +50,15 @@ fn dotted_overrides_reach_nested_fields() {
 #[test]
 fn unknown_key_is_an_error_that_names_it() {
     let e = scenario::load("sim-lissajous", &sets(&["controller.gains.k_z=5"])).unwrap_err();
+    // the error says which scenario, and is the unknown key inside it
+    let ScenarioError::In { origin, source } = &e else {
+        panic!("{e:?}")
+    };
+    assert_eq!(origin, "built-in scenario 'sim-lissajous'");
+    assert!(
+        matches!(**source, ScenarioError::UnknownKey { ref key, .. } if key == "controller.gains.k_z")
+    );
+    let e = e.to_string();
     assert!(
         e.contains("controller.gains.k_z") && e.contains("k_l"),
         "{e}"
@@ -58,11 +67,17 @@ fn unknown_key_is_an_error_that_names_it() {
 
 #[test]
 fn bad_value_is_an_error_that_names_the_field() {
-    let e = scenario::load("sim-lissajous", &sets(&["controller.gains.k_l=fast"])).unwrap_err();
+    let e = scenario::load("sim-lissajous", &sets(&["controller.gains.k_l=fast"]))
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("controller.gains.k_l"), "{e}");
-    let e = scenario::load("sim-lissajous", &sets(&["plant.model.m_l=-1"])).unwrap_err();
+    let e = scenario::load("sim-lissajous", &sets(&["plant.model.m_l=-1"]))
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("m_l"), "{e}");
-    let e = scenario::load("sim-lissajous", &sets(&["control_period_s=0.0015"])).unwrap_err();
+    let e = scenario::load("sim-lissajous", &sets(&["control_period_s=0.0015"]))
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("plant_dt_s"), "{e}");
 }
 
@@ -72,10 +87,14 @@ fn bad_file_is_an_error_that_names_the_problem() {
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("bad.json");
     std::fs::write(&path, r#"{"name": "x", "duration_s": 1, "window_s": [0, 1], "trajectory": {"kind": "hover", "position": [0, 0]}}"#).unwrap();
-    let e = scenario::load(path.to_str().unwrap(), &[]).unwrap_err();
+    let e = scenario::load(path.to_str().unwrap(), &[])
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("trajectory"), "{e}");
     std::fs::write(&path, "{ not json").unwrap();
     assert!(scenario::load(path.to_str().unwrap(), &[]).is_err());
     let e = scenario::load("no-such-scenario", &[]).unwrap_err();
+    assert!(matches!(e, ScenarioError::NotFound { .. }), "{e:?}");
+    let e = e.to_string();
     assert!(e.contains("sim-lissajous"), "lists the built-ins: {e}");
 }

@@ -52,7 +52,7 @@ fn sweep_is_reproducible_draws_in_range_and_counts_failures() {
     assert!("m_l=0.1..0.05".parse::<Vary>().is_err() && "m_l".parse::<Vary>().is_err());
 }
 
-use qsls::sweep::{Shard, SweepShard, merge, write_shard};
+use qsls::sweep::{Shard, SweepError, SweepShard, merge, write_shard};
 
 fn small() -> (Vec<Vary>, Vec<String>) {
     (
@@ -167,6 +167,8 @@ fn merge_refuses_mismatched_missing_and_duplicate_shards_naming_them() {
         shard(&dir, k, 4, 5);
     }
     let e = merge(std::slice::from_ref(&dir)).unwrap_err();
+    assert!(matches!(e, SweepError::Shards(_)), "{e:?}");
+    let e = e.to_string();
     assert!(
         e.contains("missing shard(s): sweep-shard-2-of-4.json"),
         "{e}"
@@ -174,7 +176,9 @@ fn merge_refuses_mismatched_missing_and_duplicate_shards_naming_them() {
     // a shard of another sweep (another seed)
     let other = tmp("other");
     shard(&other, 2, 4, 6);
-    let e = merge(&[dir.clone(), other.clone()]).unwrap_err();
+    let e = merge(&[dir.clone(), other.clone()])
+        .unwrap_err()
+        .to_string();
     assert!(
         e.contains("sweep-shard-2-of-4.json is a shard of a different sweep")
             && e.contains("another seed"),
@@ -183,7 +187,9 @@ fn merge_refuses_mismatched_missing_and_duplicate_shards_naming_them() {
     // the same shard twice
     let twice = tmp("twice");
     shard(&twice, 1, 4, 5);
-    let e = merge(&[dir.clone(), twice.clone()]).unwrap_err();
+    let e = merge(&[dir.clone(), twice.clone()])
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("shard 1 of 4 twice:"), "{e}");
     // through the CLI: exit code 2 and the message
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_qsls"))
@@ -209,9 +215,13 @@ fn zero_runs_is_an_error_and_a_bad_shard_is_refused() {
     }
     .sweep(&|| {})
     .unwrap_err();
-    assert!(e.contains("--runs must be at least 1"), "{e}");
+    assert!(matches!(e, SweepError::NoRuns), "{e:?}");
+    assert_eq!(e.to_string(), "--runs must be at least 1");
     for bad in ["4/4", "1", "a/b", "0/0"] {
-        assert!(bad.parse::<Shard>().is_err(), "{bad}");
+        assert!(
+            matches!(bad.parse::<Shard>(), Err(SweepError::Shard(_))),
+            "{bad}"
+        );
     }
     assert_eq!("3/4".parse::<Shard>().unwrap(), Shard::new(3, 4).unwrap());
 }

@@ -76,18 +76,46 @@ pub trait FmuModel: Clone + Sized + 'static {
 /// gets `fmi2Error` at once instead of a call that does not return for minutes.
 pub const MAX_GRID_STEPS: f64 = 1e6;
 
+/// Why a variable may not be read or written as asked. The messages are the log lines the
+/// FMUs write.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum VariableError {
+    #[error("unknown value reference {vr} (the model has 0..{last})")]
+    UnknownReference { vr: u32, last: usize },
+    /// Accessed through the wrong `fmi2Get*`/`fmi2Set*` (enumerations are Integers).
+    #[error("value reference {vr} ({name}) is {is:?}, not {asked:?}")]
+    WrongKind {
+        vr: u32,
+        name: String,
+        is: Kind,
+        asked: Kind,
+    },
+    #[error("{name} is an output and cannot be set")]
+    Output { name: String },
+    #[error("{name} is a fixed parameter: set it before fmi2ExitInitializationMode")]
+    Fixed { name: String },
+    #[error("{name} must be a whole number, got {value}")]
+    NotWhole { name: String, value: f64 },
+    /// Not finite, outside the declared range, or not a value of the enumeration: the message
+    /// names the variable and the range.
+    #[error("{0}")]
+    Value(String),
+}
+
 /// Check that `vr` exists and is accessed as `kind` (enumerations as Integer).
-pub fn check_vr<B>(vars: &Variables<B>, vr: u32, kind: Kind) -> Result<usize, String> {
+pub fn check_vr<B>(vars: &Variables<B>, vr: u32, kind: Kind) -> Result<usize, VariableError> {
     let i = vr as usize;
     match vars.list.get(i) {
-        None => Err(format!(
-            "unknown value reference {vr} (the model has 0..{})",
-            vars.list.len() - 1
-        )),
-        Some(v) if v.kind != kind => Err(format!(
-            "value reference {vr} ({}) is {:?}, not {kind:?}",
-            v.name, v.kind
-        )),
+        None => Err(VariableError::UnknownReference {
+            vr,
+            last: vars.list.len() - 1,
+        }),
+        Some(v) if v.kind != kind => Err(VariableError::WrongKind {
+            vr,
+            name: v.name.clone(),
+            is: v.kind,
+            asked: kind,
+        }),
         Some(_) => Ok(i),
     }
 }
@@ -99,24 +127,28 @@ pub fn check_set<B>(
     kind: Kind,
     value: f64,
     phase: Phase,
-) -> Result<usize, String> {
+) -> Result<usize, VariableError> {
     let i = check_vr(vars, vr, kind)?;
     let v = &vars.list[i];
     match (v.causality, v.variability, phase) {
         (Causality::Output, _, _) => {
-            return Err(format!("{} is an output and cannot be set", v.name));
+            return Err(VariableError::Output {
+                name: v.name.clone(),
+            });
         }
         (Causality::Parameter, Variability::Fixed, Phase::Running) => {
-            return Err(format!(
-                "{} is a fixed parameter: set it before fmi2ExitInitializationMode",
-                v.name
-            ));
+            return Err(VariableError::Fixed {
+                name: v.name.clone(),
+            });
         }
         _ => {}
     }
     if kind == Kind::Integer && value.fract() != 0.0 {
-        return Err(format!("{} must be a whole number, got {value}", v.name));
+        return Err(VariableError::NotWhole {
+            name: v.name.clone(),
+            value,
+        });
     }
-    v.check(value, &vars.types)?;
+    v.check(value, &vars.types).map_err(VariableError::Value)?;
     Ok(i)
 }

@@ -3,12 +3,62 @@
 //! binary to an existing `.fmu` built elsewhere.
 
 use std::io::{Read, Write};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use zip::write::SimpleFileOptions;
+
+/// Why an FMU could not be packaged. Every message names the file or the argument.
+#[derive(Debug, thiserror::Error)]
+pub enum PackageError {
+    #[error("unknown target '{target}': no FMI platform folder for it (known: {known})")]
+    UnknownTarget { target: String, known: String },
+    /// A file that could not be read, created or opened (`what`).
+    #[error("cannot {what} {path}: {source}")]
+    Io {
+        what: &'static str,
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    /// The zip archive `path` could not be read or written.
+    #[error("{path}: {source}")]
+    Zip {
+        path: PathBuf,
+        source: zip::result::ZipError,
+    },
+    #[error("two libraries for the platform {folder}")]
+    TwoLibraries { folder: &'static str },
+    #[error("no library to package (give at least one)")]
+    NoLibrary,
+    /// An existing `.fmu` without the `modelDescription.xml` or identifier it needs.
+    #[error("{0}")]
+    NotAnFmu(String),
+    /// A packager's command line it cannot follow; the message ends with the usage.
+    #[error("{0}")]
+    Usage(String),
+}
+
+/// The packagers' own `run` functions return their errors as text.
+impl From<PackageError> for String {
+    fn from(e: PackageError) -> String {
+        e.to_string()
+    }
+}
+
+fn io(what: &'static str, path: &Path) -> impl FnOnce(std::io::Error) -> PackageError {
+    let path = path.to_path_buf();
+    move |source| PackageError::Io { what, path, source }
+}
+
+fn zip_error(path: &Path) -> impl Fn(zip::result::ZipError) -> PackageError {
+    let path = path.to_path_buf();
+    move |source| PackageError::Zip {
+        path: path.clone(),
+        source,
+    }
+}
 
 /// The FMI 2.0 platform folder (`binaries/<folder>/`, as fmpy names them) and the library
 /// extension of a Rust target triple; cargo-zigbuild's glibc suffix (`.2.17`) is allowed.
-pub fn platform(target: &str) -> Result<(&'static str, &'static str), String> {
+pub fn platform(target: &str) -> Result<(&'static str, &'static str), PackageError> {
     let triple = target.split('.').next().unwrap_or(target);
     let known: [(&str, &str, &str); 7] = [
         ("x86_64-unknown-linux-gnu", "linux64", "so"),
@@ -25,10 +75,10 @@ pub fn platform(target: &str) -> Result<(&'static str, &'static str), String> {
         .map(|(_, folder, ext)| (*folder, *ext))
         .ok_or_else(|| {
             let names: Vec<&str> = known.iter().map(|k| k.0).collect();
-            format!(
-                "unknown target '{target}': no FMI platform folder for it (known: {})",
-                names.join(", ")
-            )
+            PackageError::UnknownTarget {
+                target: target.to_string(),
+                known: names.join(", "),
+            }
         })
 }
 
@@ -51,19 +101,22 @@ pub struct FmuFiles<'a> {
     pub extra_linux64: &'a [(&'a str, &'a Path)],
 }
 
-fn read(p: &Path) -> Result<Vec<u8>, String> {
-    std::fs::read(p).map_err(|e| format!("cannot read {}: {e}", p.display()))
+fn read(p: &Path) -> Result<Vec<u8>, PackageError> {
+    std::fs::read(p).map_err(io("read", p))
 }
 
 /// The entries for the binaries: `binaries/<platform>/<identifier>.<ext>`; an error for an
 /// unknown target or two libraries for one platform.
-fn binary_entries(identifier: &str, binaries: &[Binary]) -> Result<Vec<(String, Vec<u8>)>, String> {
+fn binary_entries(
+    identifier: &str,
+    binaries: &[Binary],
+) -> Result<Vec<(String, Vec<u8>)>, PackageError> {
     let mut out: Vec<(String, Vec<u8>)> = Vec::new();
     for b in binaries {
         let (folder, ext) = platform(b.target)?;
         let name = format!("binaries/{folder}/{identifier}.{ext}");
         if out.iter().any(|(n, _)| *n == name) {
-            return Err(format!("two libraries for the platform {folder}"));
+            return Err(PackageError::TwoLibraries { folder });
         }
         out.push((name, read(b.library)?));
     }
@@ -71,30 +124,28 @@ fn binary_entries(identifier: &str, binaries: &[Binary]) -> Result<Vec<(String, 
 }
 
 /// Zip `entries` (name, bytes) into `out`, creating its folder.
-pub fn write_zip(out: &Path, entries: Vec<(String, Vec<u8>)>) -> Result<(), String> {
+pub fn write_zip(out: &Path, entries: Vec<(String, Vec<u8>)>) -> Result<(), PackageError> {
     if let Some(dir) = out.parent() {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+        std::fs::create_dir_all(dir).map_err(io("create", dir))?;
     }
-    let file =
-        std::fs::File::create(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let file = std::fs::File::create(out).map_err(io("create", out))?;
     let mut zip = zip::ZipWriter::new(file);
     let opts = SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated)
         .unix_permissions(0o755);
     for (name, data) in entries {
         zip.start_file(name.as_str(), opts)
-            .map_err(|e| e.to_string())?;
-        zip.write_all(&data).map_err(|e| e.to_string())?;
+            .map_err(zip_error(out))?;
+        zip.write_all(&data).map_err(io("write", out))?;
     }
-    zip.finish().map_err(|e| e.to_string())?;
+    zip.finish().map_err(zip_error(out))?;
     Ok(())
 }
 
 /// Write the `.fmu` at `out`; an error names the file that could not be read or written.
-pub fn write_fmu(out: &Path, f: &FmuFiles) -> Result<(), String> {
+pub fn write_fmu(out: &Path, f: &FmuFiles) -> Result<(), PackageError> {
     if f.binaries.is_empty() {
-        return Err("no library to package (give at least one)".into());
+        return Err(PackageError::NoLibrary);
     }
     let mut entries: Vec<(String, Vec<u8>)> = vec![(
         "modelDescription.xml".into(),
@@ -114,28 +165,29 @@ pub fn write_fmu(out: &Path, f: &FmuFiles) -> Result<(), String> {
 /// Add (or replace) platform binaries in the existing `.fmu` at `fmu`, keeping everything else:
 /// how a binary built on another machine joins the others. The identifier is read from the
 /// FMU's `modelDescription.xml`.
-pub fn add_binaries(fmu: &Path, binaries: &[Binary]) -> Result<(), String> {
-    let file =
-        std::fs::File::open(fmu).map_err(|e| format!("cannot open {}: {e}", fmu.display()))?;
-    let mut zip = zip::ZipArchive::new(file).map_err(|e| format!("{}: {e}", fmu.display()))?;
+pub fn add_binaries(fmu: &Path, binaries: &[Binary]) -> Result<(), PackageError> {
+    let file = std::fs::File::open(fmu).map_err(io("open", fmu))?;
+    let mut zip = zip::ZipArchive::new(file).map_err(zip_error(fmu))?;
     let mut entries: Vec<(String, Vec<u8>)> = Vec::new();
     for i in 0..zip.len() {
-        let mut e = zip.by_index(i).map_err(|e| e.to_string())?;
+        let mut e = zip.by_index(i).map_err(zip_error(fmu))?;
         let mut data = Vec::new();
-        e.read_to_end(&mut data).map_err(|e| e.to_string())?;
+        e.read_to_end(&mut data).map_err(io("read", fmu))?;
         entries.push((e.name().to_string(), data));
     }
     let xml = entries
         .iter()
         .find(|(n, _)| n == "modelDescription.xml")
         .map(|(_, d)| String::from_utf8_lossy(d).to_string())
-        .ok_or_else(|| format!("{} has no modelDescription.xml", fmu.display()))?;
+        .ok_or_else(|| {
+            PackageError::NotAnFmu(format!("{} has no modelDescription.xml", fmu.display()))
+        })?;
     let key = "modelIdentifier=\"";
     let at = xml.find(key).ok_or_else(|| {
-        format!(
+        PackageError::NotAnFmu(format!(
             "{}: no modelIdentifier in its modelDescription.xml",
             fmu.display()
-        )
+        ))
     })? + key.len();
     let identifier = xml[at..at + xml[at..].find('"').unwrap_or(0)].to_string();
     for (name, data) in binary_entries(&identifier, binaries)? {
@@ -167,7 +219,11 @@ pub struct PackageArgs {
 
 impl PackageArgs {
     /// Parse `args`; `extra` names the further `--option VALUE`s this packager takes.
-    pub fn parse(args: &[String], extra: &[&str], usage: &str) -> Result<Self, String> {
+    pub fn parse(args: &[String], extra: &[&str], usage: &str) -> Result<Self, PackageError> {
+        Self::parse_text(args, extra, usage).map_err(PackageError::Usage)
+    }
+
+    fn parse_text(args: &[String], extra: &[&str], usage: &str) -> Result<Self, String> {
         let mut a = PackageArgs::default();
         let mut it = args.iter();
         while let Some(arg) = it.next() {
@@ -180,7 +236,7 @@ impl PackageArgs {
                 "--add-binary" => {
                     let target = value("a target and a library")?;
                     let lib = value("a library after the target")?;
-                    platform(&target)?;
+                    platform(&target).map_err(|e| e.to_string())?;
                     a.binaries.push((target, lib));
                 }
                 "--into" => a.into = Some(value("an existing .fmu")?),
@@ -238,7 +294,7 @@ pub fn package(
     model_description: &str,
     documentation_html: &str,
     extra_linux64: &[(&str, &Path)],
-) -> Result<String, String> {
+) -> Result<String, PackageError> {
     let binaries = a.binaries();
     match (&a.out, &a.into) {
         (Some(out), _) => {
@@ -258,7 +314,9 @@ pub fn package(
             add_binaries(Path::new(into), &binaries)?;
             Ok(format!("updated {into}"))
         }
-        (None, None) => Err("give either OUT_FMU or --into EXISTING_FMU".into()),
+        (None, None) => Err(PackageError::Usage(
+            "give either OUT_FMU or --into EXISTING_FMU".into(),
+        )),
     }
 }
 
@@ -301,6 +359,8 @@ mod tests {
             ("aarch64-linux", "so")
         );
         let e = platform("riscv64gc-unknown-linux-gnu").unwrap_err();
+        assert!(matches!(e, PackageError::UnknownTarget { .. }), "{e:?}");
+        let e = e.to_string();
         assert!(
             e.contains("unknown target 'riscv64gc-unknown-linux-gnu'")
                 && e.contains("x86_64-pc-windows-msvc"),
@@ -330,6 +390,7 @@ mod tests {
         assert!(
             PackageArgs::parse(&s(&["out.fmu"]), &[], "u")
                 .unwrap_err()
+                .to_string()
                 .contains("--add-binary")
         );
         assert!(
@@ -346,6 +407,8 @@ mod tests {
             "u",
         )
         .unwrap_err();
+        assert!(matches!(e, PackageError::Usage(_)), "{e:?}");
+        let e = e.to_string();
         assert!(e.contains("unknown target 'sparc-sun-solaris'"), "{e}");
     }
 }

@@ -80,7 +80,8 @@ impl PlantModel {
 
     /// The plant and disturbances of `spec`, at their initial state.
     fn start(spec: &PlantSpec) -> Result<Running, String> {
-        let plant = AnyPlant::build(&spec.plant, &spec.initial, spec.dt)?;
+        let plant =
+            AnyPlant::build(&spec.plant, &spec.initial, spec.dt).map_err(|e| e.to_string())?;
         Ok(Running {
             plant,
             disturbances: Disturbances::new(&spec.disturbance),
@@ -284,7 +285,9 @@ impl FmuModel for PlantModel {
             model.spec = model.plant_spec()?;
             let mut run = Self::start(&model.spec)?;
             let n = r.u32()? as usize;
-            run.plant.restore_state(r.take(n)?)?;
+            run.plant
+                .restore_state(r.take(n)?)
+                .map_err(|e| e.to_string())?;
             run.disturbances.restore_state(&mut r)?;
             run.last = StepReport {
                 tension: r.f64()?,

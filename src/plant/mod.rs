@@ -22,6 +22,26 @@ use controller::{Command, Measurement};
 pub use mujoco_plant::{ExternalForces, StepReport};
 use rigid::RigidPlant;
 
+/// Why a plant could not be built or restored.
+#[derive(Debug, thiserror::Error)]
+pub enum PlantError {
+    /// A physics step outside `[1e-6, 1]` s.
+    #[error("{0}")]
+    Timestep(String),
+    /// `mujoco` asked of a qsls built without the `mujoco` feature.
+    #[error(
+        "plant 'mujoco': this qsls was built without MuJoCo (cargo feature `mujoco`); \
+         rebuild with the default features, or fly --plant rigid"
+    )]
+    MujocoNotBuilt,
+    /// The plant refused its parameters (MuJoCo could not load or compile its model, ...).
+    #[error("{0}")]
+    Build(String),
+    /// A saved state that does not fit this plant (another kind, version, truncated).
+    #[error("{0}")]
+    State(String),
+}
+
 /// A simulated quadrotor with a slung load.
 pub trait Plant {
     /// The true state, as a measurement in the paper's frame.
@@ -55,33 +75,33 @@ const STATE_VERSION: u32 = 2;
 impl AnyPlant {
     /// The plant `cfg.kind` with the true parameters of `cfg`, stepping by `dt` [s], at the
     /// initial state `initial` (rigid plants: rotors at hover thrust).
-    pub fn build(cfg: &PlantConfig, initial: &InitialConfig, dt: f64) -> Result<Self, String> {
-        mujoco_plant::VehicleParams::check_timestep(dt)?;
+    pub fn build(cfg: &PlantConfig, initial: &InitialConfig, dt: f64) -> Result<Self, PlantError> {
+        mujoco_plant::VehicleParams::check_timestep(dt).map_err(PlantError::Timestep)?;
         Ok(match cfg.kind {
             PlantKind::Analytic => {
                 AnyPlant::Analytic(PaperPlant::new(cfg.model, &initial.state(), dt))
             }
             #[cfg(feature = "mujoco")]
-            PlantKind::Mujoco => AnyPlant::Mujoco(mujoco_plant::MujocoPlant::new(
-                cfg.vehicle(),
-                cfg.rate_loop,
-                dt,
-                &cfg.rigid_initial_state(initial),
-            )?),
+            PlantKind::Mujoco => AnyPlant::Mujoco(
+                mujoco_plant::MujocoPlant::new(
+                    cfg.vehicle(),
+                    cfg.rate_loop,
+                    dt,
+                    &cfg.rigid_initial_state(initial),
+                )
+                .map_err(PlantError::Build)?,
+            ),
             #[cfg(not(feature = "mujoco"))]
-            PlantKind::Mujoco => {
-                return Err(
-                    "plant 'mujoco': this qsls was built without MuJoCo (cargo feature `mujoco`); \
-                     rebuild with the default features, or fly --plant rigid"
-                        .into(),
-                );
-            }
-            PlantKind::Rigid => AnyPlant::Rigid(RigidPlant::new(
-                cfg.vehicle(),
-                cfg.rate_loop,
-                dt,
-                &cfg.rigid_initial_state(initial),
-            )?),
+            PlantKind::Mujoco => return Err(PlantError::MujocoNotBuilt),
+            PlantKind::Rigid => AnyPlant::Rigid(
+                RigidPlant::new(
+                    cfg.vehicle(),
+                    cfg.rate_loop,
+                    dt,
+                    &cfg.rigid_initial_state(initial),
+                )
+                .map_err(PlantError::Build)?,
+            ),
         })
     }
 
@@ -118,16 +138,19 @@ impl AnyPlant {
 
     /// Restore what [`AnyPlant::save_state`] wrote; an error (another plant kind, another
     /// version, truncated) leaves the plant as it was.
-    pub fn restore_state(&mut self, bytes: &[u8]) -> Result<(), String> {
-        let mut r = StateReader::new(bytes, self.name(), STATE_VERSION)?;
+    pub fn restore_state(&mut self, bytes: &[u8]) -> Result<(), PlantError> {
         let mut next = self.clone();
-        match &mut next {
-            AnyPlant::Analytic(p) => p.restore_state(&mut r)?,
-            AnyPlant::Rigid(p) => p.restore_state(&mut r)?,
-            #[cfg(feature = "mujoco")]
-            AnyPlant::Mujoco(p) => p.restore_state(&mut r)?,
-        }
-        r.finish()?;
+        let restored = (|| {
+            let mut r = StateReader::new(bytes, self.name(), STATE_VERSION)?;
+            match &mut next {
+                AnyPlant::Analytic(p) => p.restore_state(&mut r)?,
+                AnyPlant::Rigid(p) => p.restore_state(&mut r)?,
+                #[cfg(feature = "mujoco")]
+                AnyPlant::Mujoco(p) => p.restore_state(&mut r)?,
+            }
+            r.finish()
+        })();
+        restored.map_err(PlantError::State)?;
         *self = next;
         Ok(())
     }

@@ -248,7 +248,7 @@ fn run(args: &[String]) -> Result<(), String> {
         .into_iter()
         .filter(|n| n.starts_with("sim-"))
     {
-        let s = scenario::load(name, &[])?;
+        let s = scenario::load(name, &[]).map_err(|e| e.to_string())?;
         let (c, p) = parameters(&s)?;
         files.push((
             format!("resources/{name}.controller.ssv"),
