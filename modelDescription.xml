@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QslsUdeController" guid="{03af0a08-d0be-edf0-c5e2-8783b2b2ddf5}" description="UDE-based robust controller for a quadrotor with a cable-slung load: measured load and quadrotor states in, thrust and body-rate command out" generationTool="qsls-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="QslsUdeController" guid="{1d1b2554-6865-60c5-5563-1898709c6b30}" description="UDE-based robust controller for a quadrotor with a cable-slung load: measured load and quadrotor states in, thrust and body-rate command out" generationTool="qsls-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="QslsUdeController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -315,7 +315,7 @@
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
     <!-- index 74 --><ScalarVariable name="control.period" valueReference="73" causality="parameter" variability="fixed" initial="exact" description="Control period: the law is sampled on the grid startTime + k*period inside each doStep">
-      <Real unit="s" start="0.001" min="0.0" max="1000.0"/>
+      <Real unit="s" start="0.001" min="1e-6" max="1000.0"/>
     </ScalarVariable>
     <!-- index 75 --><ScalarVariable name="control.invalid_input" valueReference="74" causality="parameter" variability="fixed" initial="exact" description="What a sample does with inputs that are no measurement (a zero quaternion, the load at the quadrotor): 0 error, 1 hold">
       <Enumeration declaredType="InvalidInput" start="0"/>

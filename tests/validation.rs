@@ -69,7 +69,7 @@ fn validation_holds_the_papers_experimental_results_and_comparison_and_writes_th
         assert_eq!(all, every, "validate --compare must fly every law");
     }
     // (the same law with the other derivative model is not one of the paper's baselines: it
-    // does better here, see the README)
+    // does better here, see docs/validation.md)
     for name in ["exp-lissajous-0.5", "exp-lissajous-1.0"] {
         let r = row(name);
         let baselines = r

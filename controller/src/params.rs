@@ -400,7 +400,7 @@ pub struct LawOptions {
     pub derivatives: DerivativeModel,
     /// Cut-off of the first-order low-pass on each numerical derivative [Hz] (with
     /// `derivatives = numerical`). Default 5: with the differentiators started from their first samples, it flies `hover`,
-    /// `sim-lissajous` and `sim-lissajous-nodist`, which 10 and 20 Hz do not (see the README).
+    /// `sim-lissajous` and `sim-lissajous-nodist`, which 10 and 20 Hz do not (docs/validation.md).
     pub numdiff_cutoff_hz: f64,
     /// How the gains follow the declared actuation delay. Default `actuation-delay`.
     pub gain_schedule: GainSchedule,

@@ -73,7 +73,7 @@ impl Integrator {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct MujocoOptions {
-    /// Default `euler`; `rk4` costs about 4 times as much (see the README).
+    /// Default `euler`; `rk4` costs about 4 times as much (docs/benchmarks.md).
     pub integrator: Integrator,
     /// Contact detection. The model has no contacts (every geom has contype = conaffinity = 0);
     /// off (the default) skips the collision pass.

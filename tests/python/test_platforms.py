@@ -51,7 +51,7 @@ def test_the_packed_linux_library_needs_glibc_2_17_at_most_and_only_base_librari
         mujoco = tmp_path / "binaries/linux64/libmujoco.so.3.17.0"
         floor = ".".join(map(str, glibc_versions(mujoco)[-1]))
         print(f"libmujoco.so.3.17.0 (the MuJoCo wheel's, carried inside): highest GLIBC_{floor}")
-        assert floor == "2.27", floor  # the README states it
+        assert floor == "2.27", floor  # docs/fmu.md states it
 
 
 def package(*args):
