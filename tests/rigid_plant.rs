@@ -114,7 +114,11 @@ fn a_build_without_mujoco_refuses_the_mujoco_plant_and_flies_the_rigid_one() {
     )
     .unwrap();
     let e = s.run().err().expect("no MuJoCo in this build");
-    assert!(e.contains("built without MuJoCo"), "{e}");
+    assert!(
+        matches!(e, qsls::plant::PlantError::MujocoNotBuilt),
+        "{e:?}"
+    );
+    assert!(e.to_string().contains("built without MuJoCo"), "{e}");
     let mut rigid = s.clone();
     rigid.plant.kind = qsls::scenario::PlantKind::Rigid;
     let run = rigid.run().unwrap();
