@@ -19,7 +19,7 @@ all: build
 build: setup
 	$(CARGO) build --release --workspace
 
-# The project's Python tooling (fmpy, numpy, pytest, mujoco), pinned in requirements.txt.
+# The project's Python tooling (fmpy, numpy, pytest, mujoco, gymnasium, maturin), pinned in requirements.txt.
 $(VENV)/.installed: requirements.txt
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --disable-pip-version-check -r requirements.txt
@@ -40,7 +40,17 @@ ZIGBUILD := $(TOOLS)/bin/cargo-zigbuild
 $(ZIGBUILD):
 	$(CARGO) install cargo-zigbuild --version 0.25.0 --locked --root $(TOOLS)
 
-setup: $(VENV)/.installed $(MUJOCO_LIB) $(ZIGBUILD)
+# The qsls Python package (python/: PyO3 + maturin) into .venv, rebuilt when a source changes.
+# The virtualenv already has maturin and mujoco (requirements.txt), so no build isolation; a
+# fresh virtualenv elsewhere needs only `pip install ./python` (docs/python.md).
+PY_QSLS := $(VENV)/.qsls-python-installed
+PY_QSLS_SOURCES := $(shell find src controller/src mujoco_plant/src python/src python/pysrc python/build_backend \
+  -name '*.rs' -o -name '*.py' -o -name '*.pyi' 2>/dev/null) python/Cargo.toml python/pyproject.toml Cargo.lock
+$(PY_QSLS): $(VENV)/.installed $(PY_QSLS_SOURCES)
+	$(PY) -m pip install --quiet --disable-pip-version-check --no-build-isolation --no-deps --force-reinstall ./python
+	touch $@
+
+setup: $(VENV)/.installed $(MUJOCO_LIB) $(ZIGBUILD) $(PY_QSLS)
 
 test: fmu
 	QSLS_FMU_LIBRARY="$(CURDIR)/$$(cat $(FMU_LIBDIR))/libqsls_fmu.so" QSLS_PLANT_FMU_LIBRARY="$(CURDIR)/$$(cat $(FMU_LIBDIR))/libqsls_plant_fmu.so" \

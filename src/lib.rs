@@ -16,6 +16,7 @@
 //! `validate` come with `app` (the command line), `sweep` with `sweep`; the rest is the
 //! simulation, which embedders take with `default-features = false`.
 
+pub mod columns;
 pub mod disturbance;
 #[cfg(feature = "app")]
 pub mod output;

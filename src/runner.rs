@@ -3,10 +3,11 @@
 //! a steady-state window.
 
 use crate::disturbance::Disturbances;
-use crate::plant::{ExternalForces, Plant};
+use crate::plant::{AnyPlant, ExternalForces, Plant};
 use crate::sensing::Sensor;
 use controller::trajectory::feasibility_p;
-use controller::{Command, Controller, Diagnostics, ModelParams, Trajectory};
+use controller::trajectory::TrajectoryPoint;
+use controller::{Command, Controller, Diagnostics, Measurement, ModelParams, Trajectory};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
@@ -124,14 +125,16 @@ pub struct RunLabels {
     pub controller: String,
 }
 
-/// Everything a closed-loop run needs.
-pub struct ClosedLoop<'a> {
-    pub plant: &'a mut dyn Plant,
-    pub controller: &'a mut dyn Controller,
-    pub trajectory: &'a dyn Trajectory,
-    pub disturbances: &'a mut Disturbances,
+/// Everything a closed-loop run needs, owned: [`ClosedLoop::run`] flies it to the end;
+/// [`ClosedLoop::control_sample`] and [`ClosedLoop::fly_control_period`] are its two halves, for
+/// a caller that steps it one control period at a time (the Python gym environments).
+pub struct ClosedLoop {
+    pub plant: AnyPlant,
+    pub controller: Box<dyn Controller>,
+    pub trajectory: Box<dyn Trajectory>,
+    pub disturbances: Disturbances,
     /// What the controller sees of the plant (true state, or motion capture).
-    pub sensor: &'a mut Sensor,
+    pub sensor: Sensor,
     /// True parameters (for `P(t)`).
     pub true_model: ModelParams,
     /// Cable length the controller believes (for `p_Qd = p_d + ℓ n_d`).
@@ -140,17 +143,26 @@ pub struct ClosedLoop<'a> {
     pub labels: RunLabels,
 }
 
-impl ClosedLoop<'_> {
+impl ClosedLoop {
+    /// Plant steps per control period: the one place that decides it.
+    pub fn substeps(&self) -> usize {
+        (self.config.control_period_s / self.plant.timestep())
+            .round()
+            .max(1.0) as usize
+    }
+
+    /// Control steps in the run's duration.
+    pub fn control_steps(&self) -> usize {
+        (self.config.duration_s / self.config.control_period_s).round() as usize
+    }
+
     /// Run to the end or to divergence: at each control sample, measure, update the controller,
     /// log, and step the plant over the control period.
     pub fn run(mut self) -> RunOutput {
         let start = Instant::now();
         let cfg = self.config;
-        // the one place that decides how many plant steps make a control period
-        let substeps = (cfg.control_period_s / self.plant.timestep())
-            .round()
-            .max(1.0) as usize;
-        let n_steps = (cfg.duration_s / cfg.control_period_s).round() as usize;
+        let substeps = self.substeps();
+        let n_steps = self.control_steps();
         let mut samples = Vec::with_capacity(n_steps + 1);
         let mut diverged: Option<(f64, String)> = None;
         let mut last_tension = f64::NAN;
@@ -186,19 +198,38 @@ impl ClosedLoop<'_> {
         RunOutput { samples, summary }
     }
 
-    /// The controller's command at `t` and the log sample of that instant (its tension and
-    /// forces are filled in by [`ClosedLoop::fly_control_period`]); an error says why the run
-    /// stops here.
-    fn control_sample(&mut self, t: f64) -> Result<(Command, Sample), String> {
+    /// The true state, what the sensor shows of it, and the reference at `t`; an error if the
+    /// plant's state is not finite.
+    pub fn observe(&mut self, t: f64) -> Result<(Measurement, Measurement, TrajectoryPoint), String> {
         let m = self.plant.measurement();
         if let Some(field) = m.first_non_finite() {
             return Err(format!("plant state not finite ({field})"));
         }
         let reference = self.trajectory.sample(t);
         let seen = self.sensor.measure(t, &m);
+        Ok((m, seen, reference))
+    }
+
+    /// The controller's command at `t` and the log sample of that instant (its tension and
+    /// forces are filled in by [`ClosedLoop::fly_control_period`]); an error says why the run
+    /// stops here.
+    pub fn control_sample(&mut self, t: f64) -> Result<(Command, Sample), String> {
+        let (m, seen, reference) = self.observe(t)?;
+        self.command_sample(t, &m, &seen, &reference)
+    }
+
+    /// [`ClosedLoop::control_sample`] for what [`ClosedLoop::observe`] gave at `t`: the true
+    /// state `m`, the sensor's `seen`, the `reference`.
+    pub fn command_sample(
+        &mut self,
+        t: f64,
+        m: &Measurement,
+        seen: &Measurement,
+        reference: &TrajectoryPoint,
+    ) -> Result<(Command, Sample), String> {
         let out = self
             .controller
-            .update(t, &seen, &reference)
+            .update(t, seen, reference)
             .map_err(|e| format!("controller: {e}"))?;
         let d = &out.diagnostics;
         let p_q_desired = reference.p[0] + d.n_d * self.believed_ell;
@@ -215,7 +246,7 @@ impl ClosedLoop<'_> {
             cable_angle_deg: (-d.n.z).clamp(-1.0, 1.0).acos().to_degrees(),
             cable_rate_deg_s: d.omega.norm().to_degrees(),
             tension: f64::INFINITY,
-            feasibility_p: feasibility_p(&reference, &self.true_model),
+            feasibility_p: feasibility_p(reference, &self.true_model),
             true_m_l: self.true_model.m_l,
             true_ell: self.true_model.ell,
             command: out.command,
@@ -228,9 +259,9 @@ impl ClosedLoop<'_> {
     }
 
     /// Hold `command` over `substeps` plant steps from `t`, with the disturbances; log the
-    /// lowest tension, the mean forces and their lumped parts into `sample`. Returns the
-    /// tension of the last step.
-    fn fly_control_period(
+    /// lowest tension, the mean forces and their lumped parts into `sample` (which needs `t`,
+    /// `p_l`, `p_q` and `tension = ∞` set). Returns the tension of the last step.
+    pub fn fly_control_period(
         &mut self,
         t: f64,
         substeps: usize,

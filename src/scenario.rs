@@ -413,19 +413,15 @@ impl Scenario {
         spec
     }
 
-    /// Run the scenario in memory (an error if the plant cannot be built).
-    pub fn run(&self) -> Result<RunOutput, PlantError> {
-        let mut plant = self.build_plant()?;
-        let mut controller = self.law_spec().build();
-        let trajectory = self.trajectory.build();
-        let mut disturbances = Disturbances::new(&self.disturbance);
-        let mut sensor = Sensor::new(&self.sensing);
+    /// The closed loop of this scenario, at its initial state (an error if the plant cannot be
+    /// built).
+    pub fn closed_loop(&self) -> Result<ClosedLoop, PlantError> {
         Ok(ClosedLoop {
-            plant: plant.as_mut(),
-            controller: controller.as_mut(),
-            trajectory: trajectory.as_ref(),
-            disturbances: &mut disturbances,
-            sensor: &mut sensor,
+            plant: AnyPlant::build(&self.plant, &self.initial, self.plant_dt_s)?,
+            controller: self.law_spec().build(),
+            trajectory: self.trajectory.build(),
+            disturbances: Disturbances::new(&self.disturbance),
+            sensor: Sensor::new(&self.sensing),
             true_model: self.plant.model,
             believed_ell: self.controller.model.ell,
             config: self.run_config(),
@@ -434,7 +430,11 @@ impl Scenario {
                 plant: self.plant.kind.name().into(),
                 controller: self.controller.kind.name().to_string(),
             },
-        }
-        .run())
+        })
+    }
+
+    /// Run the scenario in memory (an error if the plant cannot be built).
+    pub fn run(&self) -> Result<RunOutput, PlantError> {
+        Ok(self.closed_loop()?.run())
     }
 }
