@@ -179,19 +179,25 @@ fn measurement_of(a: &[f64]) -> PyResult<Measurement> {
 }
 
 fn measurement_array<'py>(py: Python<'py>, m: &Measurement) -> Bound<'py, PyArray1<f64>> {
-    let mut out = Vec::with_capacity(MEASUREMENT_LEN);
-    for v in [
+    let mut out = [0.0; MEASUREMENT_LEN];
+    for (i, v) in [
         &m.load_position,
         &m.load_velocity,
         &m.quad_position,
         &m.quad_velocity,
-    ] {
-        out.extend(v.iter());
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        out[3 * i..3 * i + 3].copy_from_slice(v.as_slice());
     }
     for r in 0..3 {
-        out.extend(m.attitude.row(r).iter());
+        for c in 0..3 {
+            out[12 + 3 * r + c] = m.attitude[(r, c)];
+        }
     }
-    PyArray1::from_vec(py, out)
+    // one numpy allocation (from_vec would wrap a Rust Vec in a capsule: dearer per call)
+    PyArray1::from_slice(py, &out)
 }
 
 fn command_of(a: &[f64]) -> PyResult<Command> {
@@ -356,9 +362,9 @@ impl Controller {
         let out = st.law.update(t, &m, &point).map_err(err)?;
         st.last = Some(out.diagnostics);
         let c = out.command;
-        Ok(PyArray1::from_vec(
+        Ok(PyArray1::from_slice(
             py,
-            vec![c.thrust, c.body_rates.x, c.body_rates.y, c.body_rates.z],
+            &[c.thrust, c.body_rates.x, c.body_rates.y, c.body_rates.z],
         ))
     }
 
