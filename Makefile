@@ -12,7 +12,7 @@ FMU := target/fmu/QslsUdeController.fmu
 PLANT_FMU := target/fmu/QslsPlant.fmu
 SSP := target/fmu/qsls-closed-loop.ssp
 
-.PHONY: all build setup test test-without-mujoco demo bench clean fmu
+.PHONY: all build setup gl-check test test-without-mujoco demo bench clean fmu readme-gif
 
 all: build
 
@@ -50,7 +50,20 @@ $(PY_QSLS): $(VENV)/.installed $(PY_QSLS_SOURCES)
 	$(PY) -m pip install --quiet --disable-pip-version-check --no-build-isolation --no-deps --force-reinstall ./python
 	touch $@
 
-setup: $(VENV)/.installed $(MUJOCO_LIB) $(ZIGBUILD) $(PY_QSLS)
+# Headless rendering for `qsls animate`: Mesa's EGL, from Debian. Installed where apt-get can
+# (as root), else named; nothing but `qsls animate` needs it.
+GL_PACKAGES := libegl1 libegl-mesa0 libgl1-mesa-dri
+gl-check:
+	@if ldconfig -p | grep -q 'libEGL_mesa.so.0'; then :; \
+	elif [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null; then \
+	  echo "installing $(GL_PACKAGES) (headless rendering for qsls animate)"; \
+	  (apt-get install -y -qq $(GL_PACKAGES) || (apt-get update -qq && apt-get install -y -qq $(GL_PACKAGES))) >/dev/null \
+	    || echo "WARNING: could not install $(GL_PACKAGES): qsls animate will say it has no OpenGL context" >&2; \
+	else \
+	  echo "WARNING: qsls animate needs Mesa's EGL: apt-get install $(GL_PACKAGES)" >&2; \
+	fi
+
+setup: $(VENV)/.installed $(MUJOCO_LIB) $(ZIGBUILD) $(PY_QSLS) gl-check
 
 test: fmu
 	QSLS_FMU_LIBRARY="$(CURDIR)/$$(cat $(FMU_LIBDIR))/libqsls_fmu.so" QSLS_PLANT_FMU_LIBRARY="$(CURDIR)/$$(cat $(FMU_LIBDIR))/libqsls_plant_fmu.so" \
@@ -98,6 +111,13 @@ fmu: build
 	target/release/package-plant-fmu $(PLANT_FMU) --mujoco $(MUJOCO_DIR)/libmujoco.so.3.17.0 \
 	  --add-binary "$$(cat $(FMU_LIBDIR).target)" "$$(cat $(FMU_LIBDIR))/libqsls_plant_fmu.so"
 	target/release/package-ssp $(FMU) $(PLANT_FMU) $(SSP)
+
+# The README's first picture: 12 s of exp-lissajous-1.0 on MuJoCo in its steady state (from
+# 30 s), rendered by qsls animate.
+README_GIF := docs/img/exp-lissajous-1.0.gif
+readme-gif: build
+	$(QSLS) run exp-lissajous-1.0 --set duration_s=42 --set 'window_s=[20,42]' --out $(OUT)/readme-flight
+	$(QSLS) animate $(OUT)/readme-flight --out $(README_GIF) --size 480x270 --fps 12 --start 30 --end 42
 
 bench:
 	$(CARGO) bench --bench core

@@ -41,6 +41,36 @@ def setups():
     }
 
 
+def controller_fmu_step(fmu="target/fmu/QslsUdeController.fmu"):
+    """One 1 ms step of the controller FMU through fmpy: set the 16 measurement inputs,
+    doStep, get the 4 command outputs (the comparison the Python module is measured against)."""
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+
+    md = read_model_description(fmu)
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    names = [f"{b}[{i}]" for b in ("load.position", "load.velocity", "quad.position",
+                                   "quad.velocity") for i in (1, 2, 3)]
+    names += [f"quad.attitude[{i}]" for i in (1, 2, 3, 4)]
+    inputs = [vr[n] for n in names]
+    outputs = [vr["command.thrust"]] + [vr[f"command.body_rates[{i}]"] for i in (1, 2, 3)]
+    f = FMU2Slave(guid=md.guid, unzipDirectory=extract(fmu), modelIdentifier="QslsUdeController",
+                  instanceName="bench")
+    f.instantiate()
+    f.setupExperiment(startTime=0.0)
+    f.enterInitializationMode()
+    f.exitInitializationMode()
+    state = [0.5, 0, -1, 0, 0, 0, 0.5, 0, -1.6, 0, 0, 0, 1, 0, 0, 0]
+    clock = itertools.count(0.0, 1e-3)
+
+    def step():
+        f.setReal(inputs, state)
+        f.doStep(currentCommunicationPoint=next(clock), communicationStepSize=1e-3)
+        return f.getReal(outputs)
+
+    return step
+
+
 def vector_throughput(mode, num_envs=256, steps=400):
     env = SlungLoadVectorEnv(num_envs, mode=mode, plant="analytic", scenario="sim-lissajous",
                              control_period=0.01)
@@ -76,6 +106,11 @@ def main():
         return
     for name, f in setups().items():
         print(f"{name:16s} {median_time(f, 20000) * 1e6:8.3f} us per call")
+    try:
+        f = controller_fmu_step()
+        print(f"{'controller FMU':16s} {median_time(f, 5000) * 1e6:8.3f} us per 1 ms step through fmpy")
+    except FileNotFoundError:
+        print("controller FMU: target/fmu/QslsUdeController.fmu is missing (make fmu)")
     t = median_time(lambda: qsls.run("sim-lissajous"), 1, repeat=5)
     print(f"{'run sim-lissajous':16s} {t * 1e3:8.1f} ms (60 s at 1 kHz, time series to numpy)")
     for mode in ("ctbr", "residual"):

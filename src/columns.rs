@@ -32,6 +32,8 @@ pub mod col {
     pub const P_LOAD: Vec3 = v("p_load", "m");
     pub const V_LOAD: Vec3 = v("v_load", "m_s");
     pub const P_QUAD: Vec3 = v("p_quad", "m");
+    /// The quadrotor's attitude quaternion `[w, x, y, z]` (body to inertial, paper frame).
+    pub const Q_QUAD: [&str; 4] = ["q_quad_w_1", "q_quad_x_1", "q_quad_y_1", "q_quad_z_1"];
     pub const P_QUAD_DESIRED: Vec3 = v("p_quad_desired", "m");
     pub const E_P: Vec3 = v("e_p", "m");
     pub const LOAD_ERROR: &str = "load_error_m";
@@ -111,6 +113,9 @@ pub fn columns(law: &LawTerms) -> Vec<Column> {
     c.extend(vec3(col::P_LOAD, |s| s.p_l));
     c.extend(vec3(col::V_LOAD, |s| s.v_l));
     c.extend(vec3(col::P_QUAD, |s| s.p_q));
+    for (i, name) in col::Q_QUAD.iter().enumerate() {
+        c.push(scalar(name, move |s| s.q_quad[i]));
+    }
     c.extend(vec3(col::P_QUAD_DESIRED, |s| s.p_q_desired));
     c.extend(vec3(col::E_P, |s| s.diagnostics.e_p));
     c.push(scalar(col::LOAD_ERROR, |s| s.load_error));

@@ -147,6 +147,36 @@ enum Cmd {
         /// Write every N-th control step to timeseries.csv (the summary is over all of them).
         #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
         log_every: u64,
+        /// Also write flight.mp4 beside the run (`qsls animate` with its defaults).
+        #[arg(long)]
+        animate: bool,
+    },
+    /// Replay a run's logged states in MuJoCo's offscreen renderer into a video (the Python
+    /// package's `qsls.animate`, run by the Python in .venv or $QSLS_PYTHON).
+    Animate {
+        /// A folder `qsls run` wrote (timeseries.csv and scenario.json).
+        run_dir: PathBuf,
+        /// Video file: .mp4, .webm or .gif [default: RUN_DIR/flight.mp4].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Frames per second of the video.
+        #[arg(long, default_value_t = 30.0)]
+        fps: f64,
+        /// Simulated seconds per second of video.
+        #[arg(long, default_value_t = 1.0)]
+        speed: f64,
+        /// Frame size, WIDTHxHEIGHT.
+        #[arg(long, default_value = "1280x720")]
+        size: String,
+        /// `follow` the load, or a `fixed` view of the whole reference.
+        #[arg(long, default_value = "follow", value_parser = ["follow", "fixed"])]
+        camera: String,
+        /// First simulated second to show [default: the log's start].
+        #[arg(long)]
+        start: Option<f64>,
+        /// Last simulated second to show [default: the log's end].
+        #[arg(long)]
+        end: Option<f64>,
     },
 }
 
@@ -216,7 +246,36 @@ fn main() -> ExitCode {
             sets,
             fly,
             log_every,
-        } => run(&scenario, out, &sets, fly, log_every as usize),
+            animate,
+        } => run(&scenario, out, &sets, fly, log_every as usize, animate),
+        Cmd::Animate {
+            run_dir,
+            out,
+            fps,
+            speed,
+            size,
+            camera,
+            start,
+            end,
+        } => {
+            let out = out.unwrap_or_else(|| run_dir.join("flight.mp4"));
+            let mut args = vec![
+                "--fps".to_string(),
+                fps.to_string(),
+                "--speed".into(),
+                speed.to_string(),
+                "--size".into(),
+                size,
+                "--camera".into(),
+                camera,
+            ];
+            for (flag, value) in [("--start", start), ("--end", end)] {
+                if let Some(v) = value {
+                    args.extend([flag.to_string(), v.to_string()]);
+                }
+            }
+            animate(&run_dir, &out, &args)
+        }
     };
     match outcome {
         Ok(code) => code,
@@ -412,12 +471,23 @@ fn stability(which: &str, sets: &[String], fly: Fly, json: bool) -> Outcome {
     })
 }
 
-fn run(which: &str, out: Option<PathBuf>, sets: &[String], fly: Fly, log_every: usize) -> Outcome {
+fn run(
+    which: &str,
+    out: Option<PathBuf>,
+    sets: &[String],
+    fly: Fly,
+    log_every: usize,
+    animate_it: bool,
+) -> Outcome {
     let s = scenario::load_with(which, sets, &fly.overrides()).map_err(Failure::bad)?;
     let run = s.run().map_err(Failure::bad)?;
     let dir = out.unwrap_or_else(|| PathBuf::from("out").join(&s.name));
-    qsls::output::write_run(&dir, &run, log_every)
-        .map_err(|e| Failure::Other(format!("cannot write to {}: {e}", dir.display())))?;
+    let written = qsls::output::write_run(&dir, &run, log_every).and_then(|()| {
+        // the scenario flown, every default written out: what `qsls animate` rebuilds the scene from
+        let json = serde_json::to_string_pretty(&s).map_err(std::io::Error::other)?;
+        std::fs::write(dir.join("scenario.json"), json + "\n")
+    });
+    written.map_err(|e| Failure::Other(format!("cannot write to {}: {e}", dir.display())))?;
     let m = &run.summary;
     say(&format!(
         "{}: plant {} controller {}: mean load error {:.3} mm (rms {:.3}, max {:.3}), mean quad error {:.3} mm, min tension {:.3} N, max cable angle {:.1} deg, max P {:.4}, {}, {} steps in {:.2} s -> {}\n",
@@ -442,9 +512,59 @@ fn run(which: &str, out: Option<PathBuf>, sets: &[String], fly: Fly, log_every: 
         m.wall_time_s,
         dir.display()
     ))?;
+    if animate_it {
+        let code = animate(&dir, &dir.join("flight.mp4"), &[])?;
+        if code != ExitCode::SUCCESS {
+            return Ok(code);
+        }
+    }
     Ok(if m.diverged {
         ExitCode::FAILURE
     } else {
         ExitCode::SUCCESS
+    })
+}
+
+/// The Python that has the `qsls` package: `$QSLS_PYTHON`, else the project's `.venv` beside
+/// the `target/` folder this program runs from, else `python3` on the PATH.
+fn python() -> PathBuf {
+    if let Some(p) = std::env::var_os("QSLS_PYTHON") {
+        return PathBuf::from(p);
+    }
+    let venv = std::env::current_exe().ok().and_then(|exe| {
+        exe.ancestors()
+            .map(|a| a.join(".venv/bin/python"))
+            .find(|p| p.exists())
+    });
+    venv.unwrap_or_else(|| PathBuf::from("python3"))
+}
+
+/// `python -m qsls.animate RUN_DIR --out OUT ARGS...`: its exit code (2: bad input or no GL
+/// context, which it names).
+fn animate(run_dir: &Path, out: &Path, args: &[String]) -> Outcome {
+    let py = python();
+    let mut command = std::process::Command::new(&py);
+    if std::env::var_os("MUJOCO_GL").is_none() {
+        // headless: Mesa's EGL, no display needed (set before Python imports mujoco)
+        command.env("MUJOCO_GL", "egl");
+    }
+    let status = command
+        .args(["-m", "qsls.animate"])
+        .arg(run_dir)
+        .arg("--out")
+        .arg(out)
+        .args(args)
+        .status()
+        .map_err(|e| {
+            Failure::BadInput(format!(
+                "cannot run {} for the renderer ({e}): run `make setup`, or point QSLS_PYTHON \
+                 at a Python with the qsls package (pip install ./python)",
+                py.display()
+            ))
+        })?;
+    Ok(match status.code() {
+        Some(0) => ExitCode::SUCCESS,
+        Some(2) => ExitCode::from(2),
+        _ => ExitCode::FAILURE,
     })
 }

@@ -6,6 +6,7 @@ use crate::disturbance::Disturbances;
 use crate::plant::{AnyPlant, ExternalForces, Plant};
 use crate::sensing::Sensor;
 use controller::trajectory::feasibility_p;
+use controller::math::quaternion_of_rotation;
 use controller::trajectory::TrajectoryPoint;
 use controller::{Command, Controller, Diagnostics, Measurement, ModelParams, Trajectory};
 use nalgebra::Vector3;
@@ -39,6 +40,8 @@ pub struct Sample {
     pub p_l: Vector3<f64>,
     pub p_q: Vector3<f64>,
     pub v_l: Vector3<f64>,
+    /// True attitude `R` as a unit quaternion `[w, x, y, z]` (body to inertial, paper frame).
+    pub q_quad: [f64; 4],
     /// Desired quadrotor position `p_d + ℓ n_d` [m] (ℓ as the controller believes it).
     pub p_q_desired: Vector3<f64>,
     /// True `‖p_L - p_d‖` [m] and `‖p_Q - p_Qd‖` [m] (what the controller saw is in `diagnostics`).
@@ -240,6 +243,7 @@ impl ClosedLoop {
             p_l: m.load_position,
             p_q: m.quad_position,
             v_l: m.load_velocity,
+            q_quad: quaternion_of_rotation(&m.attitude),
             p_q_desired,
             load_error: (m.load_position - reference.p[0]).norm(),
             quad_error: (m.quad_position - p_q_desired).norm(),

@@ -119,10 +119,38 @@ pub fn unit_quaternion_from_matrix(r: &Matrix3<f64>) -> Option<nalgebra::UnitQua
     ))
 }
 
+/// The quaternion `[w, x, y, z]` of a matrix already in SO(3) (a plant's attitude), in closed
+/// form (nalgebra's `from_rotation_matrix`, a few dozen operations against the thousands of
+/// [`unit_quaternion_from_matrix`]'s iterations); not finite in, not finite out.
+pub fn quaternion_of_rotation(r: &Matrix3<f64>) -> [f64; 4] {
+    let rotation = nalgebra::Rotation3::from_matrix_unchecked(*r);
+    let q = nalgebra::UnitQuaternion::from_rotation_matrix(&rotation);
+    [q.w, q.i, q.j, q.k]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+
+    #[test]
+    fn the_closed_form_quaternion_is_the_nearest_rotations_on_so3() {
+        for (i, axis) in [[0.3, -1.2, 0.7], [2.9, 0.1, -0.4], [0.0, 0.0, 3.1], [1e-9, 0.0, 0.0]]
+            .iter()
+            .enumerate()
+        {
+            let r = exp_so3(&Vector3::from(*axis));
+            let a = quaternion_of_rotation(&r);
+            let b = quaternion_from_attitude(&r);
+            let sign = if a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] < 0.0 { -1.0 } else { 1.0 };
+            for k in 0..4 {
+                assert!((a[k] - sign * b[k]).abs() < 1e-14, "case {i}: {a:?} vs {b:?}");
+            }
+        }
+        let mut bad = Matrix3::identity();
+        bad[(0, 1)] = f64::NAN;
+        assert!(quaternion_of_rotation(&bad).iter().any(|x| x.is_nan()));
+    }
 
     #[test]
     fn a_quaternion_of_a_non_finite_matrix_is_nan_and_returns() {

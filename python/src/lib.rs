@@ -669,6 +669,17 @@ impl Flights {
     }
 }
 
+/// The MJCF the MuJoCo plant flies for a scenario: `(qsls.xml, scene.xml)` (the scene includes
+/// the model as `qsls.xml`).
+#[pyfunction]
+fn mjcf(py: Python<'_>, scenario: &Bound<'_, PyAny>) -> PyResult<(String, String)> {
+    let s = load(py, scenario, None, None, None)?;
+    Ok((
+        mujoco_plant::mjcf::model_xml(&s.plant.vehicle(), s.plant_dt_s),
+        mujoco_plant::mjcf::scene_xml(),
+    ))
+}
+
 /// The law kinds and the plant kinds, by name.
 #[pyfunction]
 fn laws() -> Vec<&'static str> {
@@ -691,6 +702,7 @@ fn _qsls(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(laws, m)?)?;
     m.add_function(wrap_pyfunction!(plants, m)?)?;
+    m.add_function(wrap_pyfunction!(mjcf, m)?)?;
     m.add_class::<Controller>()?;
     m.add_class::<Plant>()?;
     m.add_class::<Flights>()?;

@@ -8,6 +8,7 @@ Frame and units: the paper's inertial frame with ``e3`` pointing down, SI units.
 - :class:`Controller`: any law of qsls; ``update(t, measurement) -> command``.
 - :class:`Plant`: any plant (``analytic``, ``rigid``, ``mujoco``); ``step(command)``.
 - :mod:`qsls.gym`: Gymnasium environments (``qsls/SlungLoad-v0``).
+- :mod:`qsls.animate`: a run's video through MuJoCo's offscreen renderer (``qsls animate``).
 
 A *measurement* is a float array of 21: the load's position and velocity, the quadrotor's
 position and velocity (3 each) and its attitude ``R`` (body to inertial) row by row. A
