@@ -3,8 +3,9 @@
     .venv/bin/python benches/python.py                 # wall-clock medians (noisy machine)
     .venv/bin/python benches/python.py --only update --calls N   # N calls, for callgrind
 
-Under callgrind the per-call instruction count is the difference between two values of N
-divided by their difference (docs/benchmarks.md gives the recipe), the figure of record.
+Under callgrind (with PYTHONHASHSEED=0 OPENBLAS_NUM_THREADS=1, which make it repeat) the
+per-call instruction count is the difference between two values of N divided by their
+difference (docs/python.md gives the recipe), the figure of record.
 """
 import argparse
 import itertools

@@ -610,7 +610,7 @@ impl Flights {
         let mut obs = vec![0.0; f.num_envs() * n];
         let flights: &mut env::Flights = &mut f;
         py.detach(|| flights.reset(&seeds, &mut obs)).map_err(err)?;
-        Ok(PyArray1::from_vec(py, obs).reshape([seeds.len(), n])?)
+        PyArray1::from_vec(py, obs).reshape([seeds.len(), n])
     }
 
     /// One control period of every environment: `(obs, reward, terminated, truncated)`;
@@ -665,7 +665,7 @@ impl Flights {
             .iter()
             .flat_map(|c| [c.thrust, c.body_rates.x, c.body_rates.y, c.body_rates.z])
             .collect();
-        Ok(PyArray1::from_vec(py, flat).reshape([c.len(), env::ACTION_LEN])?)
+        PyArray1::from_vec(py, flat).reshape([c.len(), env::ACTION_LEN])
     }
 }
 
