@@ -172,4 +172,3 @@ pub fn columns_of(samples: &[Sample]) -> Vec<Column> {
             .unwrap_or_default(),
     )
 }
-

@@ -5,9 +5,9 @@
 use crate::disturbance::Disturbances;
 use crate::plant::{AnyPlant, ExternalForces, Plant};
 use crate::sensing::Sensor;
-use controller::trajectory::feasibility_p;
 use controller::math::quaternion_of_rotation;
 use controller::trajectory::TrajectoryPoint;
+use controller::trajectory::feasibility_p;
 use controller::{Command, Controller, Diagnostics, Measurement, ModelParams, Trajectory};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -203,7 +203,10 @@ impl ClosedLoop {
 
     /// The true state, what the sensor shows of it, and the reference at `t`; an error if the
     /// plant's state is not finite.
-    pub fn observe(&mut self, t: f64) -> Result<(Measurement, Measurement, TrajectoryPoint), String> {
+    pub fn observe(
+        &mut self,
+        t: f64,
+    ) -> Result<(Measurement, Measurement, TrajectoryPoint), String> {
         let m = self.plant.measurement();
         if let Some(field) = m.first_non_finite() {
             return Err(format!("plant state not finite ({field})"));

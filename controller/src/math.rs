@@ -135,16 +135,28 @@ mod tests {
 
     #[test]
     fn the_closed_form_quaternion_is_the_nearest_rotations_on_so3() {
-        for (i, axis) in [[0.3, -1.2, 0.7], [2.9, 0.1, -0.4], [0.0, 0.0, 3.1], [1e-9, 0.0, 0.0]]
-            .iter()
-            .enumerate()
+        for (i, axis) in [
+            [0.3, -1.2, 0.7],
+            [2.9, 0.1, -0.4],
+            [0.0, 0.0, 3.1],
+            [1e-9, 0.0, 0.0],
+        ]
+        .iter()
+        .enumerate()
         {
             let r = exp_so3(&Vector3::from(*axis));
             let a = quaternion_of_rotation(&r);
             let b = quaternion_from_attitude(&r);
-            let sign = if a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] < 0.0 { -1.0 } else { 1.0 };
+            let sign = if a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] < 0.0 {
+                -1.0
+            } else {
+                1.0
+            };
             for k in 0..4 {
-                assert!((a[k] - sign * b[k]).abs() < 1e-14, "case {i}: {a:?} vs {b:?}");
+                assert!(
+                    (a[k] - sign * b[k]).abs() < 1e-14,
+                    "case {i}: {a:?} vs {b:?}"
+                );
             }
         }
         let mut bad = Matrix3::identity();

@@ -52,7 +52,9 @@ impl ActionMode {
         match name {
             "ctbr" => Ok(ActionMode::Ctbr),
             "residual" => Ok(ActionMode::Residual),
-            _ => Err(format!("action mode '{name}' is not one of: ctbr, residual")),
+            _ => Err(format!(
+                "action mode '{name}' is not one of: ctbr, residual"
+            )),
         }
     }
 }
@@ -101,7 +103,10 @@ impl EnvOptions {
             }
         }
         if self.preview > 100 {
-            return Err(format!("preview must be at most 100 points, got {}", self.preview));
+            return Err(format!(
+                "preview must be at most 100 points, got {}",
+                self.preview
+            ));
         }
         if self.initial_spread_m > 10.0 {
             return Err(format!(

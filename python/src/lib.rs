@@ -40,14 +40,19 @@ fn json_dumps(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<String> {
     py.import("json")?.call_method1("dumps", (obj,))?.extract()
 }
 
-
 /// `{key: value}` as the CLI's `--set key=<value as JSON>`.
 fn sets_of(py: Python<'_>, set: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<String>> {
     let Some(d) = set else {
         return Ok(Vec::new());
     };
     d.iter()
-        .map(|(k, v)| Ok(format!("{}={}", k.extract::<String>()?, json_dumps(py, &v)?)))
+        .map(|(k, v)| {
+            Ok(format!(
+                "{}={}",
+                k.extract::<String>()?,
+                json_dumps(py, &v)?
+            ))
+        })
         .collect()
 }
 
@@ -62,7 +67,10 @@ fn load(
     let sets = sets_of(py, set)?;
     let overrides = Overrides {
         plant: plant.map(PlantKind::from_name).transpose().map_err(err)?,
-        controller: controller.map(LawKind::from_name).transpose().map_err(err)?,
+        controller: controller
+            .map(LawKind::from_name)
+            .transpose()
+            .map_err(err)?,
     };
     if let Ok(name) = scenario.extract::<String>() {
         return scenario::load_with(&name, &sets, &overrides).map_err(err);
@@ -146,7 +154,10 @@ fn sweep(
     }
     let overrides = Overrides {
         plant: plant.map(PlantKind::from_name).transpose().map_err(err)?,
-        controller: controller.map(LawKind::from_name).transpose().map_err(err)?,
+        controller: controller
+            .map(LawKind::from_name)
+            .transpose()
+            .map_err(err)?,
     };
     let spec = qsls::sweep::SweepSpec {
         scenario,
@@ -431,9 +442,15 @@ impl Plant {
             None => PlantConfig::default(),
         };
         cfg.kind = PlantKind::from_name(kind).map_err(err)?;
-        cfg.model.validate().map_err(|e| err(format!("plant.model: {e}")))?;
-        cfg.airframe.validate().map_err(|e| err(format!("plant.{e}")))?;
-        cfg.rate_loop.validate().map_err(|e| err(format!("plant.{e}")))?;
+        cfg.model
+            .validate()
+            .map_err(|e| err(format!("plant.model: {e}")))?;
+        cfg.airframe
+            .validate()
+            .map_err(|e| err(format!("plant.{e}")))?;
+        cfg.rate_loop
+            .validate()
+            .map_err(|e| err(format!("plant.{e}")))?;
         let initial: InitialConfig = match initial_json {
             Some(t) => serde_json::from_str(t).map_err(|e| err(format!("initial: {e}")))?,
             None => InitialConfig::default(),
