@@ -69,6 +69,25 @@ pub struct Sample {
     pub delta_c_external: Vector3<f64>,
 }
 
+impl Sample {
+    /// What an instant shows without a law: the reference, the true state, the load error;
+    /// the tension `∞` until [`ClosedLoop::fly_control_period`] lowers it; the rest zero.
+    pub fn observed(t: f64, m: &Measurement, reference: &TrajectoryPoint) -> Sample {
+        Sample {
+            t,
+            p_d: reference.p[0],
+            v_d: reference.p[1],
+            p_l: m.load_position,
+            p_q: m.quad_position,
+            v_l: m.load_velocity,
+            q_quad: quaternion_of_rotation(&m.attitude),
+            load_error: (m.load_position - reference.p[0]).norm(),
+            tension: f64::INFINITY,
+            ..Sample::default()
+        }
+    }
+}
+
 /// The external-force parts of the lumped disturbances (below (8)), for the true model.
 pub fn external_lumped(
     f: &ExternalForces,
@@ -240,27 +259,16 @@ impl ClosedLoop {
         let d = &out.diagnostics;
         let p_q_desired = reference.p[0] + d.n_d * self.believed_ell;
         let sample = Sample {
-            t,
-            p_d: reference.p[0],
-            v_d: reference.p[1],
-            p_l: m.load_position,
-            p_q: m.quad_position,
-            v_l: m.load_velocity,
-            q_quad: quaternion_of_rotation(&m.attitude),
             p_q_desired,
-            load_error: (m.load_position - reference.p[0]).norm(),
             quad_error: (m.quad_position - p_q_desired).norm(),
             cable_angle_deg: (-d.n.z).clamp(-1.0, 1.0).acos().to_degrees(),
             cable_rate_deg_s: d.omega.norm().to_degrees(),
-            tension: f64::INFINITY,
             feasibility_p: feasibility_p(reference, &self.true_model),
             true_m_l: self.true_model.m_l,
             true_ell: self.true_model.ell,
             command: out.command,
             diagnostics: *d,
-            forces: ExternalForces::default(),
-            delta_l_external: Vector3::zeros(),
-            delta_c_external: Vector3::zeros(),
+            ..Sample::observed(t, m, reference)
         };
         Ok((out.command, sample))
     }

@@ -3,7 +3,7 @@
 
 use crate::disturbance::{DisturbanceConfig, Disturbances};
 pub use crate::plant::config::{InitialConfig, PlantConfig, PlantKind};
-use crate::plant::{AnyPlant, Plant, PlantError};
+use crate::plant::{AnyPlant, PlantError};
 use crate::runner::{ClosedLoop, RunConfig, RunLabels, RunOutput};
 use crate::sensing::{SensingConfig, Sensor};
 use controller::fields::Bound;
@@ -346,18 +346,7 @@ impl Scenario {
                 self.window_s
             ));
         }
-        self.plant
-            .model
-            .validate()
-            .map_err(|e| format!("plant.model: {e}"))?;
-        self.plant
-            .airframe
-            .validate()
-            .map_err(|e| format!("plant.{e}"))?;
-        self.plant
-            .rate_loop
-            .validate()
-            .map_err(|e| format!("plant.{e}"))?;
+        self.plant.validate()?;
         self.controller
             .validate()
             .map_err(|e| format!("controller.{e}"))?;
@@ -382,14 +371,6 @@ impl Scenario {
     /// The initial state of a rigid plant: the paper's initial condition, rotors at hover thrust.
     pub fn rigid_initial_state(&self) -> RigidState {
         self.plant.rigid_initial_state(&self.initial)
-    }
-
-    pub fn build_plant(&self) -> Result<Box<dyn Plant>, PlantError> {
-        Ok(Box::new(AnyPlant::build(
-            &self.plant,
-            &self.initial,
-            self.plant_dt_s,
-        )?))
     }
 
     /// The controller's spec with what it is declared to fly with filled in where the scenario

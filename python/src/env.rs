@@ -383,17 +383,7 @@ impl Flight {
                 self.sample = s;
             }
             ActionMode::Ctbr => {
-                self.sample = Sample {
-                    t,
-                    p_d: reference.p[0],
-                    v_d: reference.p[1],
-                    p_l: m.load_position,
-                    p_q: m.quad_position,
-                    v_l: m.load_velocity,
-                    load_error: (m.load_position - reference.p[0]).norm(),
-                    tension: f64::INFINITY,
-                    ..Sample::default()
-                };
+                self.sample = Sample::observed(t, &m, &reference);
             }
         }
         self.write_obs(t, &seen, &reference, o);

@@ -56,6 +56,17 @@ fn sets_of(py: Python<'_>, set: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<Stri
         .collect()
 }
 
+/// `--plant` and `--controller` by name.
+fn overrides_of(plant: Option<&str>, controller: Option<&str>) -> PyResult<Overrides> {
+    Ok(Overrides {
+        plant: plant.map(PlantKind::from_name).transpose().map_err(err)?,
+        controller: controller
+            .map(LawKind::from_name)
+            .transpose()
+            .map_err(err)?,
+    })
+}
+
 /// A scenario from a built-in name, a file path or a dict, with `set` and the overrides.
 fn load(
     py: Python<'_>,
@@ -65,13 +76,7 @@ fn load(
     set: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<Scenario> {
     let sets = sets_of(py, set)?;
-    let overrides = Overrides {
-        plant: plant.map(PlantKind::from_name).transpose().map_err(err)?,
-        controller: controller
-            .map(LawKind::from_name)
-            .transpose()
-            .map_err(err)?,
-    };
+    let overrides = overrides_of(plant, controller)?;
     if let Ok(name) = scenario.extract::<String>() {
         return scenario::load_with(&name, &sets, &overrides).map_err(err);
     }
@@ -152,13 +157,7 @@ fn sweep(
             varies.push(spec.parse::<qsls::sweep::Vary>().map_err(err)?);
         }
     }
-    let overrides = Overrides {
-        plant: plant.map(PlantKind::from_name).transpose().map_err(err)?,
-        controller: controller
-            .map(LawKind::from_name)
-            .transpose()
-            .map_err(err)?,
-    };
+    let overrides = overrides_of(plant, controller)?;
     let spec = qsls::sweep::SweepSpec {
         scenario,
         runs,
@@ -442,15 +441,7 @@ impl Plant {
             None => PlantConfig::default(),
         };
         cfg.kind = PlantKind::from_name(kind).map_err(err)?;
-        cfg.model
-            .validate()
-            .map_err(|e| err(format!("plant.model: {e}")))?;
-        cfg.airframe
-            .validate()
-            .map_err(|e| err(format!("plant.{e}")))?;
-        cfg.rate_loop
-            .validate()
-            .map_err(|e| err(format!("plant.{e}")))?;
+        cfg.validate().map_err(err)?;
         let initial: InitialConfig = match initial_json {
             Some(t) => serde_json::from_str(t).map_err(|e| err(format!("initial: {e}")))?,
             None => InitialConfig::default(),

@@ -63,6 +63,16 @@ pub struct PlantConfig {
 }
 
 impl PlantConfig {
+    /// The true masses, airframe and rate loop within their ranges; the error names the field
+    /// by its path in a scenario (`plant.model: ...`, `plant.airframe...`).
+    pub fn validate(&self) -> Result<(), String> {
+        self.model
+            .validate()
+            .map_err(|e| format!("plant.model: {e}"))?;
+        self.airframe.validate().map_err(|e| format!("plant.{e}"))?;
+        self.rate_loop.validate().map_err(|e| format!("plant.{e}"))
+    }
+
     pub fn vehicle(&self) -> VehicleParams {
         VehicleParams {
             model: self.model,

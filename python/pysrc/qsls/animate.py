@@ -57,7 +57,8 @@ def read_run(run_dir: Path) -> Tuple[dict, Dict[str, np.ndarray]]:
         raise AnimateError(f"{scenario_file} is missing: the run is older than `qsls animate`; "
                            "fly it again with `qsls run`")
     scenario = json.loads(scenario_file.read_text())
-    header = series_file.read_text().split("\n", 1)[0].split(",")
+    with open(series_file) as f:  # the header alone; loadtxt reads the rows
+        header = f.readline().rstrip("\n").split(",")
     table = np.loadtxt(series_file, delimiter=",", skiprows=1, ndmin=2)
     series = {name: table[:, i] for i, name in enumerate(header)}
     needed = ["t_s", "q_quad_w_1"] + [f"{b}_{a}_m" for b in ("p_quad", "p_load", "p_d") for a in "xyz"]
