@@ -12,7 +12,7 @@ FMU := target/fmu/QslsUdeController.fmu
 PLANT_FMU := target/fmu/QslsPlant.fmu
 SSP := target/fmu/qsls-closed-loop.ssp
 
-.PHONY: all build setup gl-check test test-without-mujoco demo bench clean fmu readme-gif
+.PHONY: all build setup gl-check browser-check test test-without-mujoco demo bench clean fmu readme-gif
 
 all: build
 
@@ -63,7 +63,20 @@ gl-check:
 	  echo "WARNING: qsls animate needs Mesa's EGL: apt-get install $(GL_PACKAGES)" >&2; \
 	fi
 
-setup: $(VENV)/.installed $(MUJOCO_LIB) $(ZIGBUILD) $(PY_QSLS) gl-check
+# Debian's Chromium, for the test that opens report.html in a real browser (Playwright, from
+# requirements.txt, drives it). Installed where apt-get can, else named; the test is then
+# skipped with that message.
+browser-check:
+	@if command -v chromium >/dev/null || [ -n "$$QSLS_CHROMIUM" ]; then :; \
+	elif [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null; then \
+	  echo "installing chromium (the report.html test's browser)"; \
+	  (apt-get install -y -qq --no-install-recommends chromium || (apt-get update -qq && apt-get install -y -qq --no-install-recommends chromium)) >/dev/null \
+	    || echo "WARNING: could not install chromium: the report.html test will be skipped" >&2; \
+	else \
+	  echo "WARNING: the report.html test needs Chromium: apt-get install chromium" >&2; \
+	fi
+
+setup: $(VENV)/.installed $(MUJOCO_LIB) $(ZIGBUILD) $(PY_QSLS) gl-check browser-check
 
 test: fmu
 	QSLS_FMU_LIBRARY="$(CURDIR)/$$(cat $(FMU_LIBDIR))/libqsls_fmu.so" QSLS_PLANT_FMU_LIBRARY="$(CURDIR)/$$(cat $(FMU_LIBDIR))/libqsls_plant_fmu.so" \
@@ -82,10 +95,10 @@ test-without-mujoco:
 	$(NO_MUJOCO) $(CARGO) test --release -p qsls --no-default-features --test rigid_plant --test analytic_plant
 
 # The main job: the FMU, then the paper's simulation and experiment scenarios, checked against
-# the paper, cross-checked on two plants, compared with the baselines, plotted; prints the table,
-# writes out/validation/report.md.
+# the paper, cross-checked on two plants, compared with the baselines, plotted, a video of each;
+# prints the table, writes out/validation/report.md and out/validation/report.html.
 demo: fmu
-	$(QSLS) validate --compare --out $(OUT)/validation
+	$(QSLS) validate --compare --videos --out $(OUT)/validation
 
 # The FMU libraries are linked against glibc 2.17 (cargo zigbuild); if that fails the native
 # ones are packed instead, with a loud warning. FMU_LIBDIR records which.

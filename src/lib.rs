@@ -16,6 +16,8 @@
 //! `validate` come with `app` (the command line), `sweep` with `sweep`; the rest is the
 //! simulation, which embedders take with `default-features = false`.
 
+#[cfg(feature = "app")]
+pub mod animate;
 pub mod columns;
 pub mod disturbance;
 #[cfg(feature = "app")]
@@ -23,6 +25,8 @@ pub mod output;
 pub mod plant;
 #[cfg(feature = "app")]
 pub mod plot;
+#[cfg(feature = "app")]
+pub mod report;
 pub mod runner;
 pub mod scenario;
 pub mod sensing;

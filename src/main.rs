@@ -54,16 +54,23 @@ enum Cmd {
     /// List the built-in scenarios.
     List,
     /// Run the paper's sim-* and exp-* scenarios, check them against the paper, cross-check the
-    /// MuJoCo runs on the rigid plant, plot them, and write DIR/report.md. Exit code 0 only if
-    /// every scenario ran without divergence.
+    /// MuJoCo runs on the rigid plant, plot them, and write DIR/report.md and DIR/report.html.
+    /// Exit code 0 only if every scenario ran without divergence.
     Validate {
         #[arg(long, default_value = "out/validation")]
         out: PathBuf,
         #[command(flatten)]
         fly: Fly,
-        /// Also fly every scenario with each baseline controller, and add a column for each.
+        /// Also fly every scenario with each baseline controller and each of the default law's
+        /// variants, and add a column for each.
         #[arg(long)]
         compare: bool,
+        /// Also render a 16 s clip of each run (`qsls animate`) into the report.
+        #[arg(long)]
+        videos: bool,
+        /// Only these scenarios (comma-separated).
+        #[arg(long, value_delimiter = ',', value_name = "NAME,...")]
+        only: Vec<String>,
     },
     /// Many runs of one scenario with random disturbance seeds and parameters drawn uniformly in
     /// ranges, in parallel; writes DIR/sweep.json and DIR/histogram.png, prints the statistics.
@@ -202,7 +209,21 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let outcome = match cli.command {
         Cmd::List => list(),
-        Cmd::Validate { out, fly, compare } => validate(&out, fly, compare),
+        Cmd::Validate {
+            out,
+            fly,
+            compare,
+            videos,
+            only,
+        } => {
+            let options = qsls::validate::Options {
+                compare,
+                progress: true,
+                videos,
+                only,
+            };
+            validate(&out, fly, &options)
+        }
         Cmd::Sweep {
             scenario,
             runs,
@@ -308,11 +329,14 @@ fn list() -> Outcome {
     Ok(ExitCode::SUCCESS)
 }
 
-fn validate(out: &Path, fly: Fly, compare: bool) -> Outcome {
-    let report =
-        qsls::validate::validate(out, &fly.overrides(), compare, true).map_err(Failure::other)?;
+fn validate(out: &Path, fly: Fly, options: &qsls::validate::Options) -> Outcome {
+    let report = qsls::validate::validate(out, &fly.overrides(), options).map_err(Failure::other)?;
     say(&qsls::validate::table(&report))?;
-    say(&format!("report: {}\n", out.join("report.md").display()))?;
+    say(&format!(
+        "report: {} and {}\n",
+        out.join("report.md").display(),
+        out.join("report.html").display()
+    ))?;
     Ok(if report.all_ran() {
         ExitCode::SUCCESS
     } else {
@@ -482,11 +506,8 @@ fn run(
     let s = scenario::load_with(which, sets, &fly.overrides()).map_err(Failure::bad)?;
     let run = s.run().map_err(Failure::bad)?;
     let dir = out.unwrap_or_else(|| PathBuf::from("out").join(&s.name));
-    let written = qsls::output::write_run(&dir, &run, log_every).and_then(|()| {
-        // the scenario flown, every default written out: what `qsls animate` rebuilds the scene from
-        let json = serde_json::to_string_pretty(&s).map_err(std::io::Error::other)?;
-        std::fs::write(dir.join("scenario.json"), json + "\n")
-    });
+    let written = qsls::output::write_run(&dir, &run, log_every)
+        .and_then(|()| qsls::output::write_scenario(&dir, &s));
     written.map_err(|e| Failure::Other(format!("cannot write to {}: {e}", dir.display())))?;
     let m = &run.summary;
     say(&format!(
@@ -525,43 +546,12 @@ fn run(
     })
 }
 
-/// The Python that has the `qsls` package: `$QSLS_PYTHON`, else the project's `.venv` beside
-/// the `target/` folder this program runs from, else `python3` on the PATH.
-fn python() -> PathBuf {
-    if let Some(p) = std::env::var_os("QSLS_PYTHON") {
-        return PathBuf::from(p);
-    }
-    let venv = std::env::current_exe().ok().and_then(|exe| {
-        exe.ancestors()
-            .map(|a| a.join(".venv/bin/python"))
-            .find(|p| p.exists())
-    });
-    venv.unwrap_or_else(|| PathBuf::from("python3"))
-}
-
 /// `python -m qsls.animate RUN_DIR --out OUT ARGS...`: its exit code (2: bad input or no GL
 /// context, which it names).
 fn animate(run_dir: &Path, out: &Path, args: &[String]) -> Outcome {
-    let py = python();
-    let mut command = std::process::Command::new(&py);
-    if std::env::var_os("MUJOCO_GL").is_none() {
-        // headless: Mesa's EGL, no display needed (set before Python imports mujoco)
-        command.env("MUJOCO_GL", "egl");
-    }
-    let status = command
-        .args(["-m", "qsls.animate"])
-        .arg(run_dir)
-        .arg("--out")
-        .arg(out)
-        .args(args)
+    let status = qsls::animate::command(run_dir, out, args)
         .status()
-        .map_err(|e| {
-            Failure::BadInput(format!(
-                "cannot run {} for the renderer ({e}): run `make setup`, or point QSLS_PYTHON \
-                 at a Python with the qsls package (pip install ./python)",
-                py.display()
-            ))
-        })?;
+        .map_err(|e| Failure::BadInput(qsls::animate::no_python(&e)))?;
     Ok(match status.code() {
         Some(0) => ExitCode::SUCCESS,
         Some(2) => ExitCode::from(2),

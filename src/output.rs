@@ -36,3 +36,10 @@ pub fn write_run(dir: &Path, out: &RunOutput, every: usize) -> std::io::Result<(
     let json = serde_json::to_string_pretty(&out.summary).map_err(std::io::Error::other)?;
     std::fs::write(dir.join("summary.json"), json + "\n")
 }
+
+/// Write `scenario.json` into `dir`: the scenario flown with every default written out, what
+/// `qsls animate` rebuilds the scene from.
+pub fn write_scenario(dir: &Path, s: &crate::scenario::Scenario) -> std::io::Result<()> {
+    let json = serde_json::to_string_pretty(s).map_err(std::io::Error::other)?;
+    std::fs::write(dir.join("scenario.json"), json + "\n")
+}

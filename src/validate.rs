@@ -1,6 +1,7 @@
 //! `qsls validate`: run the paper's simulation (`sim-*`) and experiment (`exp-*`) scenarios,
 //! check each against the paper's number and its own criteria, cross-check the MuJoCo runs on
-//! the rigid plant, plot every run, and write `report.md`.
+//! the rigid plant, plot every run (and with `--videos` render a clip of each), and write
+//! `report.md` and `report.html` ([`crate::report`]).
 
 use crate::output::write_run;
 use crate::plot::{Table, plot_run};
@@ -9,8 +10,9 @@ use crate::scenario::{self, Criteria, Overrides, PlantKind, Scenario};
 use controller::{Choice, LawKind};
 use nalgebra::Vector3;
 use rayon::prelude::*;
-use std::fmt::Write;
 use std::path::Path;
+
+pub use crate::report::table;
 
 /// What a [`Check`] checks.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -49,6 +51,39 @@ pub struct Row {
     /// The same scenario with each of the default law's own options turned back
     /// ([`VARIANTS`], by index; `--compare`, where the row flies the default `ude`).
     pub variants: Vec<(usize, Summary)>,
+    /// The plots written into the run's folder (file names).
+    pub plots: Vec<String>,
+    /// The run's video, where one was asked for (`--videos`).
+    pub video: Video,
+}
+
+/// A run's video in the report.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Video {
+    /// Not asked for.
+    NotAsked,
+    /// Written into the run's folder (the file name).
+    Written(String),
+    /// Asked for and not made: why (no GL context, no renderer, ...).
+    Failed(String),
+}
+
+/// The clip `--videos` renders of each run: its last [`VIDEO_SPAN_S`] simulated seconds at
+/// twice the speed, 640x360 at 20 frames a second (160 frames), following the load.
+pub const VIDEO_SPAN_S: f64 = 16.0;
+const VIDEO_FILE: &str = "flight.mp4";
+
+/// What `qsls validate` does beside flying the paper's scenarios.
+#[derive(Clone, Debug, Default)]
+pub struct Options {
+    /// Also fly each baseline law and each of the default's variants (`--compare`).
+    pub compare: bool,
+    /// Show a progress bar.
+    pub progress: bool,
+    /// Render a clip of each run into its folder for the report (`--videos`).
+    pub videos: bool,
+    /// Only these scenarios (of [`scenario_names`]); all when empty (`--only`).
+    pub only: Vec<String>,
 }
 
 /// The default law's options that `--compare` turns back one at a time: the column's name and
@@ -86,7 +121,7 @@ impl Report {
 }
 
 /// Value of a summary field by its `summary.json` name.
-fn metric(s: &Summary, name: &str) -> Option<f64> {
+pub(crate) fn metric(s: &Summary, name: &str) -> Option<f64> {
     serde_json::to_value(s).ok()?.get(name)?.as_f64()
 }
 
@@ -276,24 +311,32 @@ fn estimate_checks(s: &Scenario, out: &RunOutput) -> Vec<Check> {
 
 /// The scenarios `qsls validate` runs: the paper's simulations and experiments, and the
 /// constant-force hover that checks the estimates.
-fn names() -> Vec<&'static str> {
+/// The scenarios `qsls validate` flies: every `sim-*`, every `exp-*` and `hover-force`.
+pub fn scenario_names() -> Vec<&'static str> {
     scenario::builtin_names()
         .into_iter()
         .filter(|n| n.starts_with("sim-") || n.starts_with("exp-") || *n == "hover-force")
         .collect()
 }
 
-/// Run everything, write `out/<scenario>/…` and `out/report.md`. `overrides` (`--plant`,
-/// `--controller`) apply to every scenario; `compare` adds a run per baseline
-/// ([`LawKind::baselines`]).
-pub fn validate(
-    out: &Path,
-    overrides: &Overrides,
-    compare: bool,
-    progress: bool,
-) -> Result<Report, String> {
+/// Run everything, write `out/<scenario>/…`, `out/report.md` and `out/report.html`.
+/// `overrides` (`--plant`, `--controller`) apply to every scenario; `options.compare` adds a
+/// run per baseline ([`LawKind::baselines`]) and per variant ([`VARIANTS`]).
+pub fn validate(out: &Path, overrides: &Overrides, options: &Options) -> Result<Report, String> {
+    let all = scenario_names();
+    if let Some(bad) = options.only.iter().find(|n| !all.contains(&n.as_str())) {
+        return Err(format!(
+            "--only: `{bad}` is not one of the validated scenarios ({})",
+            all.join(", ")
+        ));
+    }
+    let compare = options.compare;
+    let progress = options.progress;
     let mut jobs: Vec<(Scenario, Role)> = Vec::new();
-    for name in names() {
+    for name in all
+        .into_iter()
+        .filter(|n| options.only.is_empty() || options.only.iter().any(|o| o == n))
+    {
         let s = scenario::load_with(name, &[], overrides).map_err(|e| e.to_string())?;
         jobs.push((s.clone(), Role::Main));
         if s.plant.kind == PlantKind::Mujoco {
@@ -347,18 +390,25 @@ pub fn validate(
             continue;
         }
         let dir = out.join(&s.name);
-        write_run(&dir, &run, 1).map_err(|e| format!("cannot write {}: {e}", dir.display()))?;
+        write_run(&dir, &run, 1)
+            .and_then(|()| crate::output::write_scenario(&dir, &s))
+            .map_err(|e| format!("cannot write {}: {e}", dir.display()))?;
         let free = (run.summary.controller == LawKind::Ude.name())
             .then(|| free_runs.get(&s.name))
             .flatten();
-        plot_run(
+        let plots = plot_run(
             &Table::from_samples(&run.samples),
             s.window_s,
             &s.name,
             &dir,
             free,
-        )?;
+        )?
+        .iter()
+        .filter_map(|p| Some(p.file_name()?.to_string_lossy().into_owned()))
+        .collect();
         rows.push(Row {
+            plots,
+            video: Video::NotAsked,
             checks: checks(&s, &run),
             summary: run.summary,
             cross: None,
@@ -381,150 +431,56 @@ pub fn validate(
     for row in &mut rows {
         row.variants.sort_by_key(|v| v.0);
     }
+    if options.videos {
+        render_videos(out, &mut rows, progress)?;
+    }
     let report = Report { rows };
-    std::fs::write(out.join("report.md"), markdown(&report))
-        .map_err(|e| format!("cannot write report.md: {e}"))?;
+    for (file, text) in [
+        ("report.md", crate::report::markdown(&report)),
+        ("report.html", crate::report::html(&report)),
+    ] {
+        std::fs::write(out.join(file), text).map_err(|e| format!("cannot write {file}: {e}"))?;
+    }
     Ok(report)
 }
 
-/// A compared run's cell: its mean load error, or when it diverged.
-fn cell(c: Option<&Summary>) -> String {
-    match c {
-        Some(c) if c.diverged => {
-            format!("diverged at {:.1} s", c.diverged_at_s.unwrap_or(f64::NAN))
-        }
-        Some(c) => format!("{:.2} cm", c.mean_load_error_m * 100.0),
-        None => "–".into(),
+/// Render each row's clip ([`VIDEO_SPAN_S`]) into its folder, two at a time. A clip that cannot
+/// be made (no GL context, no renderer) is reported in its row, once on stderr, and stops
+/// nothing else.
+fn render_videos(out: &Path, rows: &mut [Row], progress: bool) -> Result<(), String> {
+    let bar = crate::plot::progress_bar(rows.len(), progress, "{bar:40} {pos}/{len} videos {msg} [{elapsed}]")?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .map_err(|e| format!("cannot start the renderers' threads: {e}"))?;
+    let videos: Vec<Video> = pool.install(|| {
+        rows.par_iter()
+            .map(|row| {
+                let dir = out.join(&row.scenario.name);
+                let start = (row.scenario.duration_s - VIDEO_SPAN_S).max(0.0);
+                let args: Vec<String> = [
+                    "--size", "640x360", "--fps", "20", "--speed", "2", "--start",
+                ]
+                .iter()
+                .map(|a| a.to_string())
+                .chain([start.to_string()])
+                .collect();
+                let v = match crate::animate::render(&dir, &dir.join(VIDEO_FILE), &args) {
+                    Ok(()) => Video::Written(VIDEO_FILE.into()),
+                    Err(e) => Video::Failed(e),
+                };
+                bar.inc(1);
+                bar.set_message(row.scenario.name.clone());
+                v
+            })
+            .collect()
+    });
+    bar.finish_and_clear();
+    if let Some(Video::Failed(why)) = videos.iter().find(|v| matches!(v, Video::Failed(_))) {
+        eprintln!("warning: not every video was made (the report says which): {why}");
     }
-}
-
-/// The summary table printed by `qsls validate` and at the top of `report.md`: one row per
-/// scenario, a column per baseline and per [`VARIANTS`] entry with `--compare`.
-pub fn table(r: &Report) -> String {
-    let kinds: Vec<LawKind> = r
-        .rows
-        .first()
-        .map(|row| row.compare.iter().map(|c| c.0).collect())
-        .unwrap_or_default();
-    let variants = r.rows.iter().any(|row| !row.variants.is_empty());
-    let n_variants = if variants { VARIANTS.len() } else { 0 };
-    let mut t = String::from(
-        "| scenario | plant | controller | paper | ours | at or under | other checks | diverged |",
-    );
-    for k in &kinds {
-        let _ = write!(t, " {} |", k.name());
+    for (row, v) in rows.iter_mut().zip(videos) {
+        row.video = v;
     }
-    for (name, _) in VARIANTS.iter().take(n_variants) {
-        let _ = write!(t, " {name} |");
-    }
-    t += "\n|---|---|---|---|---|---|---|---|";
-    t += &"---|".repeat(kinds.len() + n_variants);
-    t += "\n";
-    for row in &r.rows {
-        let s = &row.summary;
-        let (paper, ours, under) = match &row.scenario.paper {
-            Some(p) => {
-                let v = metric(s, &p.metric).unwrap_or(f64::NAN);
-                (
-                    format!("{:.2} cm ({})", p.value * 100.0, p.source),
-                    format!("{:.2} cm", v * 100.0),
-                    if v <= p.value { "yes" } else { "**no**" }.to_string(),
-                )
-            }
-            None => (
-                "–".into(),
-                format!("{:.2} cm", s.mean_load_error_m * 100.0),
-                "–".into(),
-            ),
-        };
-        let others: Vec<&Check> = row
-            .checks
-            .iter()
-            .filter(|c| c.kind != CheckKind::Paper)
-            .collect();
-        let other = if others.is_empty() {
-            "–".to_string()
-        } else {
-            format!(
-                "{}/{} passed",
-                others.iter().filter(|c| c.passed).count(),
-                others.len()
-            )
-        };
-        let _ = write!(
-            t,
-            "| {} | {} | {} | {paper} | {ours} | {under} | {other} | {} |",
-            s.scenario,
-            s.plant,
-            s.controller,
-            if s.diverged { "**yes**" } else { "no" }
-        );
-        for k in &kinds {
-            let c = row.compare.iter().find(|c| c.0 == *k).map(|c| &c.1);
-            let _ = write!(t, " {} |", cell(c));
-        }
-        for i in 0..n_variants {
-            let c = row.variants.iter().find(|v| v.0 == i).map(|v| &v.1);
-            let _ = write!(t, " {} |", cell(c));
-        }
-        t += "\n";
-    }
-    t
-}
-
-fn markdown(r: &Report) -> String {
-    let mut m = String::from(
-        "# qsls validation report\n\nGenerated by `qsls validate`. \"ours\" is the steady-state mean load position error over each scenario's window (`mean_load_error_m`).\n\n",
-    );
-    m += &table(r);
-    m += "\n## Cross-check: the same scenario on the rigid analytic plant\n\n| scenario | MuJoCo | rigid | difference |\n|---|---|---|---|\n";
-    for row in r.rows.iter().filter(|r| r.cross.is_some()) {
-        let (a, b) = (
-            row.summary.mean_load_error_m,
-            row.cross.as_ref().unwrap().mean_load_error_m,
-        );
-        let _ = writeln!(
-            m,
-            "| {} | {:.3} mm | {:.3} mm | {:.1} % |",
-            row.summary.scenario,
-            a * 1e3,
-            b * 1e3,
-            (a - b).abs() / b * 100.0
-        );
-    }
-    m += "\n## Checks\n\n";
-    for row in &r.rows {
-        for c in &row.checks {
-            let _ = writeln!(
-                m,
-                "- {} — {}: **{}** ({})",
-                row.summary.scenario,
-                c.name,
-                if c.passed { "pass" } else { "FAIL" },
-                c.detail
-            );
-        }
-    }
-    m += "\n## Runs\n\n";
-    for row in &r.rows {
-        let name = &row.summary.scenario;
-        let _ = writeln!(m, "### {name}\n\n{}\n", row.scenario.description);
-        let s = &row.summary;
-        let _ = writeln!(
-            m,
-            "mean / rms / max load error {:.2} / {:.2} / {:.2} cm, mean quadrotor error {:.2} cm, min tension {:.3} N, max cable angle {:.1} deg, max P {:.4}.\n",
-            s.mean_load_error_m * 100.0,
-            s.rms_load_error_m * 100.0,
-            s.max_load_error_m * 100.0,
-            s.mean_quad_error_m * 100.0,
-            s.min_tension_n,
-            s.max_cable_angle_deg,
-            s.max_feasibility_p
-        );
-        for p in ["error", "cable", "estimates", "commands", "path"] {
-            let _ = writeln!(m, "![{name} {p}]({name}/{p}.png)");
-        }
-        m += "\n";
-    }
-    m
+    Ok(())
 }

@@ -2,12 +2,16 @@
 
 use controller::{Choice, LawKind};
 use qsls::scenario::Overrides;
-use qsls::validate::validate;
+use qsls::validate::{Options, validate};
 
 #[test]
 fn validation_holds_the_papers_experimental_results_and_comparison_and_writes_the_report() {
     let dir = std::env::temp_dir().join(format!("qsls-validate-{}", std::process::id()));
-    let report = validate(&dir, &Overrides::default(), true, false).expect("validation runs");
+    let options = Options {
+        compare: true,
+        ..Options::default()
+    };
+    let report = validate(&dir, &Overrides::default(), &options).expect("validation runs");
     assert!(report.all_ran(), "a scenario diverged");
     let row = |name: &str| {
         report
