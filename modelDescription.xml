@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QslsUdeController" guid="{1d1b2554-6865-60c5-5563-1898709c6b30}" description="UDE-based robust controller for a quadrotor with a cable-slung load: measured load and quadrotor states in, thrust and body-rate command out" generationTool="qsls-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="QslsUdeController" guid="{9e5a74dd-646d-6355-68e2-b5957d6315e1}" description="UDE-based robust controller for a quadrotor with a cable-slung load: measured load and quadrotor states in, thrust and body-rate command out" generationTool="qsls-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="QslsUdeController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -67,6 +67,12 @@
       <Enumeration>
         <Item name="estimated" value="0" description="estimated online from the measured motion and the delivered thrust, from the told model.m_l"/>
         <Item name="told" value="1" description="the told model.m_l throughout"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="AttitudePrediction">
+      <Enumeration>
+        <Item name="rate-loop" value="0" description="the measured attitude turned by the rotation the declared rate loop and motors still owe the held commands"/>
+        <Item name="off" value="1" description="the measured attitude"/>
       </Enumeration>
     </SimpleType>
     <SimpleType name="CableFeedforward">
@@ -359,34 +365,46 @@
     <!-- index 88 --><ScalarVariable name="options.velocity_cutoff_hz" valueReference="87" causality="parameter" variability="fixed" initial="exact" description="Declared cut-off of the first-order low-pass the measured velocities come through (0: true velocities)">
       <Real unit="Hz" start="0.0" min="0.0" max="1000000.0"/>
     </ScalarVariable>
-    <!-- index 89 --><ScalarVariable name="options.gain_schedule" valueReference="88" causality="parameter" variability="fixed" initial="exact" description="How the ude law's inner gains follow the declared control period and actuator lag: 0 actuation-delay, 1 fixed">
+    <!-- index 89 --><ScalarVariable name="options.rate_loop_gain_x" valueReference="88" causality="parameter" variability="fixed" initial="exact" description="Declared body-rate loop gain about body x (0: body rates as commanded; the attitude prediction uses it)">
+      <Real unit="1/s" start="0.0" min="0.0" max="10000.0"/>
+    </ScalarVariable>
+    <!-- index 90 --><ScalarVariable name="options.rate_loop_gain_y" valueReference="89" causality="parameter" variability="fixed" initial="exact" description="Declared body-rate loop gain about body y (0: body rates as commanded)">
+      <Real unit="1/s" start="0.0" min="0.0" max="10000.0"/>
+    </ScalarVariable>
+    <!-- index 91 --><ScalarVariable name="options.rate_loop_gain_z" valueReference="90" causality="parameter" variability="fixed" initial="exact" description="Declared body-rate loop gain about body z (0: body rates as commanded)">
+      <Real unit="1/s" start="0.0" min="0.0" max="10000.0"/>
+    </ScalarVariable>
+    <!-- index 92 --><ScalarVariable name="options.gain_schedule" valueReference="91" causality="parameter" variability="fixed" initial="exact" description="How the ude law's inner gains follow the declared control period and actuator lag: 0 actuation-delay, 1 fixed">
       <Enumeration declaredType="GainSchedule" start="0"/>
     </ScalarVariable>
-    <!-- index 90 --><ScalarVariable name="options.cable_length" valueReference="89" causality="parameter" variability="fixed" initial="exact" description="Which cable length the ude law uses: 0 measured, 1 told">
+    <!-- index 93 --><ScalarVariable name="options.cable_length" valueReference="92" causality="parameter" variability="fixed" initial="exact" description="Which cable length the ude law uses: 0 measured, 1 told">
       <Enumeration declaredType="CableLengthSource" start="0"/>
     </ScalarVariable>
-    <!-- index 91 --><ScalarVariable name="options.load_mass" valueReference="90" causality="parameter" variability="fixed" initial="exact" description="Which load mass the ude law uses: 0 estimated, 1 told">
+    <!-- index 94 --><ScalarVariable name="options.load_mass" valueReference="93" causality="parameter" variability="fixed" initial="exact" description="Which load mass the ude law uses: 0 estimated, 1 told">
       <Enumeration declaredType="LoadMassSource" start="0"/>
     </ScalarVariable>
-    <!-- index 92 --><ScalarVariable name="options.cable_feedforward" valueReference="91" causality="parameter" variability="fixed" initial="exact" description="Coefficient of n_d in W: 0 unit, 1 k-n">
+    <!-- index 95 --><ScalarVariable name="options.attitude_prediction" valueReference="94" causality="parameter" variability="fixed" initial="exact" description="Which attitude the ude law sees: the measured one, or the one its held body-rate commands will reach through the declared rate loop and motors: 0 rate-loop, 1 off">
+      <Enumeration declaredType="AttitudePrediction" start="0"/>
+    </ScalarVariable>
+    <!-- index 96 --><ScalarVariable name="options.cable_feedforward" valueReference="95" causality="parameter" variability="fixed" initial="exact" description="Coefficient of n_d in W: 0 unit, 1 k-n">
       <Enumeration declaredType="CableFeedforward" start="0"/>
     </ScalarVariable>
-    <!-- index 93 --><ScalarVariable name="controller.law" valueReference="92" causality="parameter" variability="fixed" initial="exact" description="The control law: 0 ude, 1 ude-disturbance-free, 2 nominal, 3 ude-numdiff, 4 ude-paper, 5 geometric">
+    <!-- index 97 --><ScalarVariable name="controller.law" valueReference="96" causality="parameter" variability="fixed" initial="exact" description="The control law: 0 ude, 1 ude-disturbance-free, 2 nominal, 3 ude-numdiff, 4 ude-paper, 5 geometric">
       <Enumeration declaredType="LawKind" start="0"/>
     </ScalarVariable>
-    <!-- index 94 --><ScalarVariable name="geometric.k_x" valueReference="93" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: load position gain k_x">
+    <!-- index 98 --><ScalarVariable name="geometric.k_x" valueReference="97" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: load position gain k_x">
       <Real unit="N/m" start="0.52" min="0.0" max="1000000.0"/>
     </ScalarVariable>
-    <!-- index 95 --><ScalarVariable name="geometric.k_v" valueReference="94" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: load velocity gain k_v">
+    <!-- index 99 --><ScalarVariable name="geometric.k_v" valueReference="98" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: load velocity gain k_v">
       <Real unit="N.s/m" start="0.52" min="0.0" max="1000000.0"/>
     </ScalarVariable>
-    <!-- index 96 --><ScalarVariable name="geometric.k_q" valueReference="95" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: cable direction gain k_q">
+    <!-- index 100 --><ScalarVariable name="geometric.k_q" valueReference="99" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: cable direction gain k_q">
       <Real unit="N" start="8.064" min="0.0" max="1000000.0"/>
     </ScalarVariable>
-    <!-- index 97 --><ScalarVariable name="geometric.k_omega" valueReference="96" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: cable rate gain k_omega">
+    <!-- index 101 --><ScalarVariable name="geometric.k_omega" valueReference="100" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: cable rate gain k_omega">
       <Real unit="N.s" start="2.016" min="0.0" max="1000000.0"/>
     </ScalarVariable>
-    <!-- index 98 --><ScalarVariable name="geometric.k_r" valueReference="97" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: attitude gain k_R of the body-rate command">
+    <!-- index 102 --><ScalarVariable name="geometric.k_r" valueReference="101" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: attitude gain k_R of the body-rate command">
       <Real unit="1/s" start="10.0" min="0.0" max="1000000.0"/>
     </ScalarVariable>
   </ModelVariables>

@@ -330,7 +330,8 @@ fn list() -> Outcome {
 }
 
 fn validate(out: &Path, fly: Fly, options: &qsls::validate::Options) -> Outcome {
-    let report = qsls::validate::validate(out, &fly.overrides(), options).map_err(Failure::other)?;
+    let report =
+        qsls::validate::validate(out, &fly.overrides(), options).map_err(Failure::other)?;
     say(&qsls::validate::table(&report))?;
     say(&format!(
         "report: {} and {}\n",

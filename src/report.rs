@@ -3,8 +3,8 @@
 //! out for a laptop and a phone).
 
 use crate::runner::Summary;
-use controller::Choice;
 use crate::validate::{CheckKind, Report, Row, VARIANTS, Video};
+use controller::Choice;
 use std::fmt::Write;
 
 /// How a cell reads: plain, or a check passed / failed (bold in Markdown, coloured in HTML).
@@ -311,7 +311,8 @@ video { width: 100%; max-width: 720px; display: block; background: #000; border-
 /// `report.html`: the table first, then the cross-check, then a section per scenario with its
 /// checks (pass/fail), its video and its plots. Paths are relative to the report's folder.
 pub fn html(r: &Report) -> String {
-    let mut h = String::from("<!doctype html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
+    let mut h =
+        String::from("<!doctype html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
     h += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
     h += "<title>qsls validation report</title>\n<style>";
     h += STYLE;

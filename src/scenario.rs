@@ -375,8 +375,9 @@ impl Scenario {
 
     /// The controller's spec with what it is declared to fly with filled in where the scenario
     /// leaves it open (`null`): the control period is the scenario's, the actuator lag its rigid
-    /// plant's motor time constant (0 on the analytic plant, which has no motors), the velocity
-    /// filter its motion-capture loop's (none without motion capture).
+    /// plant's motor time constant (0 on the analytic plant, which has no motors), the rate loop
+    /// its rigid plant's gains (none on the analytic plant, which flies the body rates as
+    /// commanded), the velocity filter its motion-capture loop's (none without motion capture).
     pub fn law_spec(&self) -> LawSpec {
         let mut spec = self.controller.clone();
         let o = &mut spec.options;
@@ -384,6 +385,10 @@ impl Scenario {
         o.actuator_lag_s.get_or_insert(match self.plant.kind {
             PlantKind::Analytic => 0.0,
             PlantKind::Mujoco | PlantKind::Rigid => self.plant.airframe.motor_time_constant,
+        });
+        o.rate_loop_gains.get_or_insert(match self.plant.kind {
+            PlantKind::Analytic => [0.0; 3],
+            PlantKind::Mujoco | PlantKind::Rigid => self.plant.rate_loop.gains,
         });
         o.velocity_cutoff_hz
             .get_or_insert(if self.sensing.motion_capture {

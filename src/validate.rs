@@ -90,8 +90,8 @@ pub struct Options {
 /// its `--set` (docs/control-law.md §11).
 pub const VARIANTS: [(&str, &str); 3] = [
     (
-        "ude, fixed gains",
-        "controller.options.gain_schedule=\"fixed\"",
+        "ude, attitude measured",
+        "controller.options.attitude_prediction=\"off\"",
     ),
     ("ude, mass told", "controller.options.load_mass=\"told\""),
     ("ude, l told", "controller.options.cable_length=\"told\""),
@@ -448,7 +448,11 @@ pub fn validate(out: &Path, overrides: &Overrides, options: &Options) -> Result<
 /// be made (no GL context, no renderer) is reported in its row, once on stderr, and stops
 /// nothing else.
 fn render_videos(out: &Path, rows: &mut [Row], progress: bool) -> Result<(), String> {
-    let bar = crate::plot::progress_bar(rows.len(), progress, "{bar:40} {pos}/{len} videos {msg} [{elapsed}]")?;
+    let bar = crate::plot::progress_bar(
+        rows.len(),
+        progress,
+        "{bar:40} {pos}/{len} videos {msg} [{elapsed}]",
+    )?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(2)
         .build()

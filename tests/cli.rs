@@ -285,11 +285,17 @@ fn stability_exits_0_when_stable_1_when_not_and_2_on_a_law_it_cannot_linearise()
     let text = String::from_utf8_lossy(&out.stdout);
     assert_eq!(out.status.code(), Some(0), "{text}");
     assert!(
-        text.contains("(stable)") && text.contains("k_l = 10 (6.8000 in use"),
+        text.contains("(stable)") && text.contains("k_l = 10 (10.0000 in use"),
         "{text}"
     );
+    // the paper's gains with the measured attitude (docs/control-law.md §8)
     let mut fixed = base.to_vec();
-    fixed.extend(["--set", "controller.options.gain_schedule=fixed"]);
+    fixed.extend([
+        "--set",
+        "controller.options.gain_schedule=fixed",
+        "--set",
+        "controller.options.attitude_prediction=off",
+    ]);
     let out = qsls(&fixed);
     let text = String::from_utf8_lossy(&out.stdout);
     assert_eq!(out.status.code(), Some(1), "{text}");

@@ -104,6 +104,7 @@ fn the_papers_fixed_gains_lose_hover_at_100_hz_with_true_states() {
             "sensing.motion_capture=false".into(),
             "control_period_s=0.01".into(),
             "controller.options.gain_schedule=\"fixed\"".into(),
+            "controller.options.attitude_prediction=\"off\"".into(),
         ],
         &Overrides {
             plant: Some(PlantKind::Rigid),

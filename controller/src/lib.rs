@@ -23,6 +23,7 @@ pub mod jet;
 pub mod law;
 pub mod math;
 pub mod params;
+pub mod predictor;
 pub mod state;
 pub mod trajectory;
 pub mod trajectory_spec;
@@ -33,8 +34,8 @@ pub use choice::Choice;
 pub use geometric::{GeometricController, GeometricGains, GeometricParams};
 pub use law::{LawKind, LawSpec};
 pub use params::{
-    CableFeedforward, CableLengthSource, DerivativeModel, GainSchedule, Gains, LawOptions,
-    LoadMassSource, ModelParams, UdeParams,
+    AttitudePrediction, CableFeedforward, CableLengthSource, DerivativeModel, GainSchedule, Gains,
+    LawOptions, LoadMassSource, ModelParams, UdeParams,
 };
 pub use trajectory::{Trajectory, TrajectoryPoint};
 pub use trajectory_spec::{TrajectoryKind, TrajectorySpec};

@@ -307,6 +307,45 @@ pub enum GainSchedule {
 /// 10-50 ms that `qsls stability` was run on (docs/control-law.md §8).
 pub const SCHEDULE_TAU_REF_S: f64 = 0.017;
 
+/// `τ_ref` [s] of [`GainSchedule::ActuationDelay`] when the law predicts its attitude
+/// ([`AttitudePrediction::RateLoop`]): the largest for which every UDE bandwidth keeps a gain
+/// margin of at least 2 over the same grid with the predictor (docs/control-law.md §12).
+pub const SCHEDULE_TAU_REF_PREDICTED_S: f64 = 0.040;
+
+/// Whether the law sees the measured attitude or the attitude its held body-rate commands will
+/// reach through the airframe's rate loop and motors (docs/control-law.md §12).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum AttitudePrediction {
+    /// The measured attitude turned by the rotation still owed by the rate loop (gains
+    /// `options.rate_loop_gains`) and the motors (`options.actuator_lag_s`): `R exp(S(θ))`,
+    /// `θ = (Ω̂ + τ_a Ω̂̇)/K`. Inactive where no rate loop is declared. Default.
+    #[default]
+    RateLoop,
+    /// The measured attitude.
+    Off,
+}
+
+impl Choice for AttitudePrediction {
+    const WHAT: &'static str = "attitude prediction";
+    const ALL: &'static [Self] = &[AttitudePrediction::RateLoop, AttitudePrediction::Off];
+    fn name(self) -> &'static str {
+        match self {
+            AttitudePrediction::RateLoop => "rate-loop",
+            AttitudePrediction::Off => "off",
+        }
+    }
+    fn help(self) -> &'static str {
+        match self {
+            AttitudePrediction::RateLoop => {
+                "the measured attitude turned by the rotation the declared rate loop and motors still owe the held commands"
+            }
+            AttitudePrediction::Off => "the measured attitude",
+        }
+    }
+}
+choice_conversions!(AttitudePrediction);
+
 impl Choice for GainSchedule {
     const WHAT: &'static str = "gain schedule";
     const ALL: &'static [Self] = &[GainSchedule::ActuationDelay, GainSchedule::Fixed];
@@ -420,6 +459,13 @@ pub struct LawOptions {
     /// velocities; the load-mass estimate models it. `null` (default): in a scenario, its
     /// `sensing.velocity_cutoff_hz` with motion capture on, else 0; elsewhere 0.
     pub velocity_cutoff_hz: Option<f64>,
+    /// Which attitude the law sees. Default `rate-loop` (the predicted one).
+    pub attitude_prediction: AttitudePrediction,
+    /// The airframe's body-rate loop gains `K` the law is declared to fly with [1/s]
+    /// (`Ω̇ = K(ω_Q - Ω)` before the motors), `[0, 0, 0]` for none (body rates as commanded).
+    /// `null` (default): in a scenario, its rigid plant's `plant.rate_loop.gains` (none on the
+    /// analytic plant); elsewhere none.
+    pub rate_loop_gains: Option<[f64; 3]>,
 }
 
 impl Default for LawOptions {
@@ -434,6 +480,8 @@ impl Default for LawOptions {
             control_period_s: None,
             actuator_lag_s: None,
             velocity_cutoff_hz: None,
+            attitude_prediction: AttitudePrediction::RateLoop,
+            rate_loop_gains: None,
         }
     }
 }
@@ -453,7 +501,7 @@ pub struct UdeParams {
 impl LawOptions {
     /// What the law is declared to fly with that the FMU sets (its control period is the FMU's
     /// own `control_period`): the actuator lag and the velocity filter, `null` read as 0.
-    pub const DECLARED: [Field<LawOptions>; 2] = [
+    pub const DECLARED: [Field<LawOptions>; 5] = [
         Field {
             name: "actuator_lag_s",
             unit: "s",
@@ -470,6 +518,30 @@ impl LawOptions {
             get: |o| o.velocity_cutoff_hz.unwrap_or(0.0),
             set: |o, v| o.velocity_cutoff_hz = Some(v),
         },
+        Field {
+            name: "rate_loop_gain_x",
+            unit: "1/s",
+            bound: Bound::non_negative(1e4),
+            doc: "Declared body-rate loop gain about body x (0: body rates as commanded; the attitude prediction uses it)",
+            get: |o| o.rate_loop_gains.map_or(0.0, |k| k[0]),
+            set: |o, v| o.rate_loop_gains.get_or_insert([0.0; 3])[0] = v,
+        },
+        Field {
+            name: "rate_loop_gain_y",
+            unit: "1/s",
+            bound: Bound::non_negative(1e4),
+            doc: "Declared body-rate loop gain about body y (0: body rates as commanded)",
+            get: |o| o.rate_loop_gains.map_or(0.0, |k| k[1]),
+            set: |o, v| o.rate_loop_gains.get_or_insert([0.0; 3])[1] = v,
+        },
+        Field {
+            name: "rate_loop_gain_z",
+            unit: "1/s",
+            bound: Bound::non_negative(1e4),
+            doc: "Declared body-rate loop gain about body z (0: body rates as commanded)",
+            get: |o| o.rate_loop_gains.map_or(0.0, |k| k[2]),
+            set: |o, v| o.rate_loop_gains.get_or_insert([0.0; 3])[2] = v,
+        },
     ];
 
     pub const FIELDS: [Field<LawOptions>; 1] = [field!(
@@ -484,9 +556,26 @@ impl LawOptions {
         check_fields("", &Self::FIELDS, self)?;
         // the declared lag and filter through their FMU fields (`null` reads as 0, admissible)
         check_fields("", &Self::DECLARED, self)?;
+        if let Some(k) = self.rate_loop_gains
+            && k.iter().any(|&g| g > 0.0)
+            && k.iter().any(|&g| g <= 0.0)
+        {
+            return Err(format!(
+                "rate_loop_gains = {k:?}: all three positive, or all zero (no rate loop)"
+            ));
+        }
         match self.control_period_s {
             Some(v) => Bound::non_negative(10.0).check("control_period_s", "s", v),
             None => Ok(()),
+        }
+    }
+
+    /// The rate loop gains the attitude prediction models, where it is on and a rate loop is
+    /// declared (docs/control-law.md §12).
+    pub fn predictor_gains(&self) -> Option<[f64; 3]> {
+        match (self.attitude_prediction, self.rate_loop_gains) {
+            (AttitudePrediction::RateLoop, Some(k)) if k.iter().all(|&g| g > 0.0) => Some(k),
+            _ => None,
         }
     }
 
@@ -497,8 +586,13 @@ impl LawOptions {
             GainSchedule::ActuationDelay => {
                 let delay =
                     self.control_period_s.unwrap_or(0.0) / 2.0 + self.actuator_lag_s.unwrap_or(0.0);
-                if delay > SCHEDULE_TAU_REF_S {
-                    SCHEDULE_TAU_REF_S / delay
+                let tau_ref = if self.predictor_gains().is_some() {
+                    SCHEDULE_TAU_REF_PREDICTED_S
+                } else {
+                    SCHEDULE_TAU_REF_S
+                };
+                if delay > tau_ref {
+                    tau_ref / delay
                 } else {
                     1.0
                 }

@@ -14,8 +14,9 @@
 
 use controller::fields::{Bound, Field};
 use controller::{
-    CableFeedforward, CableLengthSource, Choice, DerivativeModel, GainSchedule, Gains,
-    GeometricGains, LawKind, LawOptions, LawSpec, LoadMassSource, ModelParams, TrajectoryKind,
+    AttitudePrediction, CableFeedforward, CableLengthSource, Choice, DerivativeModel, GainSchedule,
+    Gains, GeometricGains, LawKind, LawOptions, LawSpec, LoadMassSource, ModelParams,
+    TrajectoryKind,
 };
 pub use qsls_fmi::variables::{Builder, Causality, EnumType, Kind, UNITS, Variability, Variable};
 use std::sync::OnceLock;
@@ -34,6 +35,7 @@ pub enum Bind {
     GainSchedule,
     CableLength,
     LoadMass,
+    AttitudePrediction,
 }
 
 impl Bind {
@@ -51,6 +53,7 @@ impl Bind {
             Bind::GainSchedule => spec.options.gain_schedule.value() as f64,
             Bind::CableLength => spec.options.cable_length.value() as f64,
             Bind::LoadMass => spec.options.load_mass.value() as f64,
+            Bind::AttitudePrediction => spec.options.attitude_prediction.value() as f64,
         }
     }
 
@@ -72,6 +75,9 @@ impl Bind {
             Bind::GainSchedule => spec.options.gain_schedule = GainSchedule::try_from(e)?,
             Bind::CableLength => spec.options.cable_length = CableLengthSource::try_from(e)?,
             Bind::LoadMass => spec.options.load_mass = LoadMassSource::try_from(e)?,
+            Bind::AttitudePrediction => {
+                spec.options.attitude_prediction = AttitudePrediction::try_from(e)?
+            }
         }
         Ok(())
     }
@@ -470,6 +476,13 @@ fn build() -> Variables {
         spec.options.load_mass,
         "Which load mass the ude law uses",
         Some(Bind::LoadMass),
+    );
+    b.choice(
+        "options.attitude_prediction",
+        "AttitudePrediction",
+        spec.options.attitude_prediction,
+        "Which attitude the ude law sees: the measured one, or the one its held body-rate commands will reach through the declared rate loop and motors",
+        Some(Bind::AttitudePrediction),
     );
     b.choice(
         "options.cable_feedforward",

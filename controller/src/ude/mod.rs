@@ -28,6 +28,7 @@ use crate::params::{
     CableFeedforward, CableLengthSource, DerivativeModel, Gains, LoadMassSource, ModelParams,
     UdeParams,
 };
+use crate::predictor::AttitudePredictor;
 use crate::state::{StateReader, StateWriter};
 use crate::trajectory::TrajectoryPoint;
 use crate::types::{
@@ -44,7 +45,7 @@ use filters::varpi;
 pub use numdiff::NumericalDerivatives;
 
 /// Format of [`UdeController::save_state`]: 2 adds the cable-length and load-mass estimates.
-const STATE_VERSION: u32 = 2;
+const STATE_VERSION: u32 = 3;
 
 /// Jets carry orders 0..=3 (`F⃛_xd` is the highest derivative the law needs).
 pub const ORDERS: usize = 4;
@@ -197,6 +198,8 @@ pub struct UdeController {
     load_mass: Option<LoadMassEstimate>,
     filters: Option<UdeFilters>,
     numerical: Option<NumericalDerivatives>,
+    /// The attitude prediction (`options.attitude_prediction`, where a rate loop is declared).
+    predictor: Option<AttitudePredictor>,
 }
 
 impl UdeController {
@@ -209,6 +212,7 @@ impl UdeController {
             params,
             filters: None,
             numerical: None,
+            predictor: None,
         }
     }
 
@@ -229,6 +233,9 @@ impl UdeController {
         if let Some(e) = &self.load_mass {
             x.extend(e.to_vector());
         }
+        if let Some(p) = &self.predictor {
+            x.extend(p.to_vector());
+        }
         Some(x)
     }
 
@@ -239,6 +246,7 @@ impl UdeController {
         UdeFilters::LEN
             + (o.cable_length == CableLengthSource::Measured) as usize
             + (o.load_mass == LoadMassSource::Estimated) as usize * LoadMassEstimate::LEN
+            + o.predictor_gains().is_some() as usize * AttitudePredictor::LEN
     }
 
     /// Set the filters from [`UdeController::filter_vector`]'s numbers, as last updated at `t`.
@@ -265,6 +273,13 @@ impl UdeController {
         }
         self.load_mass = (o.load_mass == LoadMassSource::Estimated)
             .then(|| LoadMassEstimate::from_vector(t, rest));
+        if o.load_mass == LoadMassSource::Estimated {
+            rest = &rest[LoadMassEstimate::LEN..];
+        }
+        let tau_a = o.actuator_lag_s.unwrap_or(0.0);
+        self.predictor = o
+            .predictor_gains()
+            .map(|k| AttitudePredictor::from_vector(t, rest, &k, tau_a));
         let v = |i: usize| Vector3::new(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
         self.filters = Some(UdeFilters::from_vectors(t, std::array::from_fn(v)));
         Ok(())
@@ -793,9 +808,30 @@ impl Controller for UdeController {
             m_l,
             ..told_model
         };
-        match self.update_law(t, m, reference) {
+        // §12: the attitude the held commands will reach
+        let predictor = o.predictor_gains().map(|k| {
+            self.predictor
+                .unwrap_or_else(|| AttitudePredictor::start(t))
+                .advance(t, &k, tau_a)
+        });
+        let predicted;
+        let m_law = match &predictor {
+            Some(p) => {
+                predicted = Measurement {
+                    attitude: p.predicted(&m.attitude),
+                    ..*m
+                };
+                &predicted
+            }
+            None => m,
+        };
+        match self.update_law(t, m_law, reference) {
             Ok(mut out) => {
                 self.cable_length = cable_length;
+                self.predictor = predictor.map(|mut p| {
+                    p.u = out.command.body_rates;
+                    p
+                });
                 let thrust = out.command.thrust;
                 self.load_mass = estimate_mass.then(|| {
                     let mut e =
@@ -822,6 +858,7 @@ impl Controller for UdeController {
         self.numerical = None;
         self.cable_length = None;
         self.load_mass = None;
+        self.predictor = None;
         self.model = self.params.model;
     }
 
@@ -829,12 +866,13 @@ impl Controller for UdeController {
         "ude"
     }
 
-    /// Format 2 (format 1 is refused): the four UDE filters (`t`, `Δ̂_L`, `Δ̂_C`, `y_L`, `y_C`,
+    /// Format 3 (formats 1 and 2 are refused): the four UDE filters (`t`, `Δ̂_L`, `Δ̂_C`, `y_L`, `y_C`,
     /// `a_L`, `a_C`, `c_L`, `c_C`, `a_X`, `a_Y`, and the rates of `a_X`, `a_Y`), then the
     /// numerical differentiator (`t`, the last samples of `F_xd`, `ω_d`, `r_d`, their filtered
     /// rates, the valid samples seen of each), then the cable-length estimate (`ℓ̂`, `t`, the
     /// last plausible sample's `t`, the plausible time), then the load-mass estimate (`t`, then
-    /// `LoadMassEstimate::to_vector`), each after a presence flag.
+    /// `LoadMassEstimate::to_vector`), then the attitude predictor (`t`, then
+    /// `AttitudePredictor::to_vector`), each after a presence flag.
     fn save_state(&self) -> Vec<u8> {
         let mut w = StateWriter::new(self.name(), STATE_VERSION);
         match &self.filters {
@@ -875,6 +913,16 @@ impl Controller for UdeController {
                 w.u8(1);
                 w.f64(e.t);
                 for v in e.to_vector() {
+                    w.f64(v);
+                }
+            }
+        }
+        match &self.predictor {
+            None => w.u8(0),
+            Some(p) => {
+                w.u8(1);
+                w.f64(p.t);
+                for v in p.to_vector() {
                     w.f64(v);
                 }
             }
@@ -924,9 +972,29 @@ impl Controller for UdeController {
         } else {
             None
         };
+        let predictor = if r.flag("attitude predictor")? {
+            let t = r.f64()?;
+            let mut x = [0.0; AttitudePredictor::LEN];
+            for v in x.iter_mut() {
+                *v = r.f64()?;
+            }
+            let o = &self.params.options;
+            let k = o
+                .predictor_gains()
+                .ok_or("the state has an attitude predictor, this law has none")?;
+            Some(AttitudePredictor::from_vector(
+                t,
+                &x,
+                &k,
+                o.actuator_lag_s.unwrap_or(0.0),
+            ))
+        } else {
+            None
+        };
         r.finish()?;
         (self.filters, self.numerical) = (filters, numerical);
         (self.cable_length, self.load_mass) = (cable_length, load_mass);
+        self.predictor = predictor;
         Ok(())
     }
 
