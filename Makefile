@@ -96,9 +96,11 @@ test-without-mujoco:
 
 # The main job: the FMU, then the paper's simulation and experiment scenarios, checked against
 # the paper, cross-checked on two plants, compared with the baselines, plotted, a video of each;
-# prints the table, writes out/validation/report.md and out/validation/report.html.
+# then each experiment with the lab's imperfections (20 Monte-Carlo runs each here; the figures
+# of docs/realism.md are from 100); prints the tables, writes out/validation/report.md and
+# out/validation/report.html.
 demo: fmu
-	$(QSLS) validate --compare --videos --out $(OUT)/validation
+	$(QSLS) validate --compare --videos --realism-study --realism-runs 20 --out $(OUT)/validation
 
 # The FMU libraries are linked against glibc 2.17 (cargo zigbuild); if that fails the native
 # ones are packed instead, with a loud warning. FMU_LIBDIR records which.

@@ -291,6 +291,17 @@ impl Disturbances {
         if w == Vector3::zeros() {
             return (Vector3::zeros(), Vector3::zeros());
         }
+        self.drag_in(&w, v_load, v_quad)
+    }
+
+    /// The quadratic drag `k |w - v| (w - v)` on the load and the quadrotor in the wind `w`
+    /// (zero for still air too, where the realism's drag asks for it) [N].
+    pub fn drag_in(
+        &self,
+        w: &Vector3<f64>,
+        v_load: &Vector3<f64>,
+        v_quad: &Vector3<f64>,
+    ) -> (Vector3<f64>, Vector3<f64>) {
         let f = |k: f64, v: &Vector3<f64>| {
             let rel = w - v;
             rel * (k * rel.norm())

@@ -25,6 +25,9 @@ pub mod output;
 pub mod plant;
 #[cfg(feature = "app")]
 pub mod plot;
+pub mod realism;
+#[cfg(feature = "app")]
+pub mod realism_study;
 #[cfg(feature = "app")]
 pub mod report;
 pub mod runner;

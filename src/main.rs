@@ -30,7 +30,7 @@ fn choice_parser<T: Choice + Send + Sync>() -> impl TypedValueParser<Value = T> 
 }
 
 /// The typed overrides every command that flies scenarios takes.
-#[derive(clap::Args, Clone, Copy)]
+#[derive(clap::Args, Clone)]
 struct Fly {
     /// Which plant flies it (overrides `plant.kind`).
     #[arg(long, value_parser = choice_parser::<PlantKind>())]
@@ -38,13 +38,21 @@ struct Fly {
     /// Which controller flies it (overrides `controller.kind`).
     #[arg(long, value_parser = choice_parser::<LawKind>())]
     controller: Option<LawKind>,
+    /// The lab's imperfections of sensing and actuation: `ideal` (none) or `lab`
+    /// (docs/realism.md); `--set realism.FIELD=...` changes one of them.
+    #[arg(long, value_parser = ["ideal", "lab"])]
+    realism: Option<String>,
 }
 
 impl Fly {
-    fn overrides(self) -> Overrides {
+    fn overrides(&self) -> Overrides {
         Overrides {
             plant: self.plant,
             controller: self.controller,
+            realism: self.realism.as_deref().map(|r| match r {
+                "lab" => qsls::realism::Profile::Lab,
+                _ => qsls::realism::Profile::Ideal,
+            }),
         }
     }
 }
@@ -71,6 +79,20 @@ enum Cmd {
         /// Only these scenarios (comma-separated).
         #[arg(long, value_delimiter = ',', value_name = "NAME,...")]
         only: Vec<String>,
+        /// Also fly each exp-* with the lab's imperfections (docs/realism.md): ideal, each alone,
+        /// all; and a Monte-Carlo over the lab profile's ranges for a predicted band.
+        #[arg(long)]
+        realism_study: bool,
+        /// Monte-Carlo runs per experiment of the realism study.
+        #[arg(long, default_value_t = 100)]
+        realism_runs: usize,
+        /// Seed of the realism study's Monte-Carlo draws.
+        #[arg(long, default_value_t = 22)]
+        realism_seed: u64,
+        /// Override a field of every scenario flown, e.g.
+        /// `controller.options.attitude_prediction=off`.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
     },
     /// Many runs of one scenario with random disturbance seeds and parameters drawn uniformly in
     /// ranges, in parallel; writes DIR/sweep.json and DIR/histogram.png, prints the statistics.
@@ -215,12 +237,19 @@ fn main() -> ExitCode {
             compare,
             videos,
             only,
+            realism_study,
+            realism_runs,
+            realism_seed,
+            sets,
         } => {
             let options = qsls::validate::Options {
                 compare,
                 progress: true,
                 videos,
                 only,
+                realism_runs: realism_study.then_some(realism_runs),
+                realism_seed,
+                sets,
             };
             validate(&out, fly, &options)
         }
@@ -333,6 +362,10 @@ fn validate(out: &Path, fly: Fly, options: &qsls::validate::Options) -> Outcome 
     let report =
         qsls::validate::validate(out, &fly.overrides(), options).map_err(Failure::other)?;
     say(&qsls::validate::table(&report))?;
+    let realism = qsls::report::realism_tables(&report);
+    if !realism.is_empty() {
+        say(&format!("\n{realism}"))?;
+    }
     say(&format!(
         "report: {} and {}\n",
         out.join("report.md").display(),

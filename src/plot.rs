@@ -502,3 +502,72 @@ pub fn sweep_histogram(dir: &Path, s: &crate::sweep::Sweep) -> Result<(), String
         .map_err(e)?;
     root.present().map_err(e)
 }
+
+/// `path`: one bar per case of the realism study (its mean load error [mm]), the ideal case's
+/// level as a line.
+pub fn realism_bars(
+    path: &Path,
+    title: &str,
+    labels: &[String],
+    values_mm: &[f64],
+) -> Result<(), String> {
+    let n = labels.len();
+    let top = values_mm
+        .iter()
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold(0.0, f64::max)
+        * 1.15
+        + 1e-3;
+    let root = BitMapBackend::new(path, (1000, 520)).into_drawing_area();
+    let e = |x: DrawingAreaErrorKind<_>| x.to_string();
+    root.fill(&WHITE).map_err(e)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(70)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0f64..n as f64, 0f64..top)
+        .map_err(e)?;
+    let name = |x: &f64| {
+        let i = x.floor() as usize;
+        if (x - i as f64 - 0.5).abs() < 1e-6 && i < n {
+            labels[i].clone()
+        } else {
+            String::new()
+        }
+    };
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .x_labels(2 * n + 1)
+        .x_label_formatter(&name)
+        .y_desc("mean load error [mm]")
+        .draw()
+        .map_err(e)?;
+    chart
+        .draw_series(values_mm.iter().enumerate().map(|(i, &v)| {
+            let colour = if i == 0 {
+                RGBColor(120, 120, 120)
+            } else if i + 1 == n {
+                RGBColor(200, 70, 60)
+            } else {
+                RGBColor(70, 110, 200)
+            };
+            let v = if v.is_finite() { v } else { top };
+            Rectangle::new(
+                [(i as f64 + 0.15, 0.0), (i as f64 + 0.85, v)],
+                colour.filled(),
+            )
+        }))
+        .map_err(e)?;
+    if let Some(&ideal) = values_mm.first() {
+        chart
+            .draw_series(LineSeries::new(
+                [(0.0, ideal), (n as f64, ideal)],
+                BLACK.stroke_width(1),
+            ))
+            .map_err(e)?;
+    }
+    root.present().map_err(e)
+}

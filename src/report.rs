@@ -2,6 +2,7 @@
 //! no server, no script: the table first, then each scenario's checks, video and plots; laid
 //! out for a laptop and a phone).
 
+use crate::realism_study::{Band, case_names};
 use crate::runner::Summary;
 use crate::validate::{CheckKind, Report, Row, VARIANTS, Video};
 use controller::Choice;
@@ -236,6 +237,130 @@ pub fn markdown(r: &Report) -> String {
         }
         m += "\n";
     }
+    if !r.realism.is_empty() {
+        m += "## Realism: the experiments as a lab sees them\n\n";
+        m += &realism_tables(r);
+        for row in &r.realism {
+            let name = &row.scenario.name;
+            let _ = writeln!(m, "![{name} realism]({name}/{})", row.chart);
+        }
+    }
+    m
+}
+
+/// Where the paper's figure falls against a band.
+fn band_verdict(paper: f64, b: &Band) -> &'static str {
+    if paper < b.p5 {
+        "below the band"
+    } else if paper > b.p95 {
+        "above the band"
+    } else {
+        "inside"
+    }
+}
+
+/// The realism study's tables in Markdown (printed by `qsls validate --realism-study` after the
+/// ideal table, and in `report.md`): what each imperfection adds, the predicted band beside the
+/// paper's figure, and the checks under the whole lab profile.
+pub fn realism_tables(r: &Report) -> String {
+    let mut m = String::new();
+    if r.realism.is_empty() {
+        return m;
+    }
+    let names = case_names();
+    m += "What each imperfection costs: the scenario's metric (mean load error) with the ideal loop, then what each effect alone at its lab value adds, then all of them (docs/realism.md).\n\n| scenario |";
+    for n in &names {
+        let _ = write!(m, " {n} |");
+    }
+    m += "\n|---|";
+    m += &"---|".repeat(names.len());
+    m += "\n";
+    for row in &r.realism {
+        let _ = write!(m, "| {} |", row.scenario.name);
+        let ideal = row.cases.first().map(|(_, s)| row.value(s));
+        for (i, (_, s)) in row.cases.iter().enumerate() {
+            let v = row.value(s);
+            let text = if s.diverged {
+                format!("diverged at {:.1} s", s.diverged_at_s.unwrap_or(f64::NAN))
+            } else if i == 0 || i + 1 == row.cases.len() {
+                format!("{:.2} mm", v * 1e3)
+            } else {
+                format!("{:+.2} mm", (v - ideal.unwrap_or(f64::NAN)) * 1e3)
+            };
+            let _ = write!(m, " {text} |");
+        }
+        m += "\n";
+    }
+    if let Some(runs) = r
+        .realism
+        .iter()
+        .find_map(|row| row.band.as_ref().map(|b| b.runs))
+    {
+        let _ = write!(
+            m,
+            "\nThe predicted band: {runs} runs per experiment, each drawing every lab parameter from its range and new noise seeds; p5 / median / p95 of the metric over the runs that flew.\n\n| scenario | paper | ideal | p5 | median | p95 | failed | the paper's figure |\n|---|---|---|---|---|---|---|---|\n"
+        );
+        for row in &r.realism {
+            let Some(b) = &row.band else { continue };
+            let ideal = row.cases.first().map_or(f64::NAN, |(_, s)| row.value(s));
+            let (paper, verdict) = match &row.scenario.paper {
+                Some(p) => (
+                    format!("{:.2} cm ({})", p.value * 100.0, p.source),
+                    band_verdict(p.value, b).to_string(),
+                ),
+                None => ("–".into(), "–".into()),
+            };
+            let _ = writeln!(
+                m,
+                "| {} | {paper} | {:.2} cm | {:.2} cm | {:.2} cm | {:.2} cm | {} of {} | {verdict} |",
+                row.scenario.name,
+                ideal * 100.0,
+                b.p5 * 100.0,
+                b.median * 100.0,
+                b.p95 * 100.0,
+                b.failures,
+                b.runs
+            );
+        }
+    }
+    if let Some(first) = r.realism.iter().find(|row| !row.failure_split.is_empty()) {
+        m += "\nWhich parameter the failures follow: the share of the Monte-Carlo's runs that diverged among the draws in the upper half of each parameter's range / in the lower half (`DIR/NAME/realism-draws.json` has every draw).\n\n| parameter |";
+        for row in &r.realism {
+            let _ = write!(m, " {} |", row.scenario.name);
+        }
+        m += "\n|---|";
+        m += &"---|".repeat(r.realism.len());
+        m += "\n";
+        for (i, (name, _, _)) in first.failure_split.iter().enumerate() {
+            let _ = write!(m, "| {name} |");
+            for row in &r.realism {
+                match row.failure_split.get(i) {
+                    Some((_, up, down)) => {
+                        let _ = write!(m, " {:.0} % / {:.0} % |", up * 100.0, down * 100.0);
+                    }
+                    None => m += " – |",
+                }
+            }
+            m += "\n";
+        }
+    }
+    let checks: Vec<_> = r
+        .realism
+        .iter()
+        .flat_map(|row| row.lab_checks.iter().map(move |c| (&row.scenario.name, c)))
+        .collect();
+    if !checks.is_empty() {
+        m += "\nThe checks flown with the whole lab profile:\n\n";
+        for (name, c) in checks {
+            let _ = writeln!(
+                m,
+                "- {name} — {}: **{}** ({})",
+                c.name,
+                if c.passed { "pass" } else { "FAIL" },
+                c.detail
+            );
+        }
+    }
     m
 }
 
@@ -386,8 +511,82 @@ pub fn html(r: &Report) -> String {
     for row in &r.rows {
         section(&mut h, row);
     }
+    if !r.realism.is_empty() {
+        realism_section(&mut h, r);
+    }
     h += "</main>\n</body>\n</html>\n";
     h
+}
+
+/// The realism study in `report.html`: its tables (from the Markdown ones' data) and charts.
+fn realism_section(h: &mut String, r: &Report) {
+    *h += "<section id=\"realism\">\n<h2>Realism: the experiments as a lab sees them</h2>\n";
+    // the Markdown tables, converted line by line (cells are plain text)
+    let mut in_table = false;
+    for line in realism_tables(r).lines() {
+        if line.starts_with("|---") {
+            continue;
+        }
+        if let Some(cells) = line.strip_prefix('|') {
+            let cells: Vec<&str> = cells.trim_end_matches('|').split(" | ").collect();
+            if !in_table {
+                *h += "<div class=\"scroll\"><table><thead><tr>";
+                for c in &cells {
+                    let _ = write!(h, "<th>{}</th>", esc(c.trim()));
+                }
+                *h += "</tr></thead><tbody>\n";
+                in_table = true;
+                continue;
+            }
+            *h += "<tr>";
+            for c in &cells {
+                let c = c.trim();
+                let class = match c {
+                    "inside" => " class=\"pass\"",
+                    "above the band" | "below the band" => " class=\"fail\"",
+                    _ if c.starts_with("diverged") => " class=\"fail\"",
+                    _ => "",
+                };
+                let _ = write!(h, "<td{class}>{}</td>", esc(c));
+            }
+            *h += "</tr>\n";
+            continue;
+        }
+        if in_table {
+            *h += "</tbody></table></div>\n";
+            in_table = false;
+        }
+        if let Some(item) = line.strip_prefix("- ") {
+            let passed = item.contains("**pass**");
+            let text = item.replace("**pass**", "").replace("**FAIL**", "");
+            let (class, word) = if passed {
+                ("pass", "pass")
+            } else {
+                ("fail", "FAIL")
+            };
+            let _ = writeln!(
+                h,
+                "<p><span class=\"badge {class}\">{word}</span> {}</p>",
+                esc(&text)
+            );
+        } else if !line.trim().is_empty() {
+            let _ = writeln!(h, "<p>{}</p>", esc_code(line));
+        }
+    }
+    if in_table {
+        *h += "</tbody></table></div>\n";
+    }
+    *h += "<div class=\"plots\">\n";
+    for row in &r.realism {
+        let name = &row.scenario.name;
+        let _ = writeln!(
+            h,
+            "<img src=\"{0}/{1}\" alt=\"{0} realism\">",
+            esc(name),
+            esc(&row.chart)
+        );
+    }
+    *h += "</div>\n</section>\n";
 }
 
 /// One scenario's section of `report.html`.

@@ -4,6 +4,7 @@
 
 use crate::disturbance::Disturbances;
 use crate::plant::{AnyPlant, ExternalForces, Plant};
+use crate::realism::RealismState;
 use crate::sensing::Sensor;
 use controller::math::quaternion_of_rotation;
 use controller::trajectory::TrajectoryPoint;
@@ -157,6 +158,8 @@ pub struct ClosedLoop {
     pub disturbances: Disturbances,
     /// What the controller sees of the plant (true state, or motion capture).
     pub sensor: Sensor,
+    /// The lab's imperfections between the plant and the law (none by default).
+    pub realism: RealismState,
     /// True parameters (for `P(t)`).
     pub true_model: ModelParams,
     /// Cable length the controller believes (for `p_Qd = p_d + ℓ n_d`).
@@ -232,6 +235,7 @@ impl ClosedLoop {
         }
         let reference = self.trajectory.sample(t);
         let seen = self.sensor.measure(t, &m);
+        let seen = self.realism.delayed(t, seen);
         Ok((m, seen, reference))
     }
 
@@ -287,11 +291,29 @@ impl ClosedLoop {
         // the cable direction at the start of the step: the state just measured
         let sample_n = (sample.p_q - sample.p_l).normalize();
         let mut last_tension = f64::NAN;
+        let ideal = self.realism.cfg.is_ideal();
+        if !ideal {
+            self.realism.send(t, *command);
+        }
         for k in 0..substeps {
             let ts = t + k as f64 * dt;
             let mut forces = self.disturbances.forces(ts, dt);
-            // wind drag needs the velocities now; ask the plant only while wind blows
-            if self.disturbances.wind_at(ts) != Vector3::zeros() {
+            let applied = if ideal {
+                *command
+            } else {
+                self.realism.actuate(ts, command)
+            };
+            if self.realism.cfg.drag {
+                // the lab's drag: against the air at all times, and the rotors' induced drag
+                let now = self.plant.measurement();
+                let w = self.disturbances.wind_at(ts);
+                let (drag_l, drag_q) =
+                    self.disturbances
+                        .drag_in(&w, &now.load_velocity, &now.quad_velocity);
+                forces.load += drag_l;
+                forces.quad += drag_q + self.realism.rotor_drag(&now, &w);
+            } else if self.disturbances.wind_at(ts) != Vector3::zeros() {
+                // wind drag needs the velocities now; ask the plant only while wind blows
                 let now = self.plant.measurement();
                 let (drag_l, drag_q) =
                     self.disturbances
@@ -302,7 +324,7 @@ impl ClosedLoop {
             // the mean over the control step (an impulse inside it shows up)
             sample.forces.load += forces.load / substeps as f64;
             sample.forces.quad += forces.quad / substeps as f64;
-            last_tension = self.plant.step(command, &forces).tension;
+            last_tension = self.plant.step(&applied, &forces).tension;
             sample.tension = sample.tension.min(last_tension);
         }
         (sample.delta_l_external, sample.delta_c_external) =

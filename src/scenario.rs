@@ -4,6 +4,7 @@
 use crate::disturbance::{DisturbanceConfig, Disturbances};
 pub use crate::plant::config::{InitialConfig, PlantConfig, PlantKind};
 use crate::plant::{AnyPlant, PlantError};
+use crate::realism::{Profile, Realism, RealismState};
 use crate::runner::{ClosedLoop, RunConfig, RunLabels, RunOutput};
 use crate::sensing::{SensingConfig, Sensor};
 use controller::fields::Bound;
@@ -105,6 +106,10 @@ pub struct Scenario {
     /// The scenario's own pass criteria for `qsls validate` (strikes, wind, estimates).
     #[serde(default)]
     pub criteria: Criteria,
+    /// The lab's imperfections of sensing and actuation (`"ideal"`, the default, `"lab"`, or
+    /// the fields; docs/realism.md).
+    #[serde(default)]
+    pub realism: Realism,
 }
 
 /// The criteria `qsls validate` holds a scenario to besides the paper's figure.
@@ -160,12 +165,14 @@ impl Criteria {
     }
 }
 
-/// Typed overrides from the command line (`--plant`, `--controller`), applied after the file
-/// and its `--set`s.
+/// Typed overrides from the command line: `--plant`, `--controller`, applied after the file
+/// and its `--set`s; `--realism`, applied before the `--set`s (so that they can change one of
+/// the profile's values).
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct Overrides {
     pub plant: Option<PlantKind>,
     pub controller: Option<LawKind>,
+    pub realism: Option<Profile>,
 }
 
 impl Overrides {
@@ -226,7 +233,18 @@ pub fn load_with(
     sets: &[String],
     overrides: &Overrides,
 ) -> Result<Scenario, ScenarioError> {
-    let mut s = load(name_or_path, sets)?;
+    let mut all = Vec::with_capacity(sets.len() + 1);
+    if let Some(p) = overrides.realism {
+        // the profile's fields, so that a later `--set realism.FIELD=...` finds them
+        let fields = Realism::profile(p.name())
+            .and_then(|r| serde_json::to_string(&r).map_err(|e| e.to_string()));
+        all.push(format!(
+            "realism={}",
+            fields.map_err(ScenarioError::Invalid)?
+        ));
+    }
+    all.extend(sets.iter().cloned());
+    let mut s = load(name_or_path, &all)?;
     overrides.apply(&mut s);
     Ok(s)
 }
@@ -355,6 +373,7 @@ impl Scenario {
         self.trajectory.validate()?;
         self.criteria.validate()?;
         self.initial.validate()?;
+        self.realism.validate()?;
         Ok(())
     }
 
@@ -402,12 +421,23 @@ impl Scenario {
     /// The closed loop of this scenario, at its initial state (an error if the plant cannot be
     /// built).
     pub fn closed_loop(&self) -> Result<ClosedLoop, PlantError> {
+        // the realism's rotors and mocap noise in the plant and the sensor (the law is declared
+        // the scenario's own: law_spec reads the unchanged airframe)
+        let mut plant = self.plant.clone();
+        if let Some(tau) = self.realism.motor_time_constant_s {
+            plant.airframe.motor_time_constant = tau;
+        }
+        let mut sensing = self.sensing.clone();
+        if let Some(noise) = self.realism.mocap_position_noise_m {
+            sensing.position_noise_m = noise;
+        }
         Ok(ClosedLoop {
-            plant: AnyPlant::build(&self.plant, &self.initial, self.plant_dt_s)?,
+            plant: AnyPlant::build(&plant, &self.initial, self.plant_dt_s)?,
             controller: self.law_spec().build(),
             trajectory: self.trajectory.build(),
             disturbances: Disturbances::new(&self.disturbance),
-            sensor: Sensor::new(&self.sensing),
+            sensor: Sensor::new(&sensing),
+            realism: RealismState::new(&self.realism),
             true_model: self.plant.model,
             believed_ell: self.controller.model.ell,
             config: self.run_config(),

@@ -84,6 +84,13 @@ pub struct Options {
     pub videos: bool,
     /// Only these scenarios (of [`scenario_names`]); all when empty (`--only`).
     pub only: Vec<String>,
+    /// Also fly the realism study with this many Monte-Carlo runs per experiment
+    /// (`--realism-study`, `--realism-runs`; [`crate::realism_study`]).
+    pub realism_runs: Option<usize>,
+    /// The Monte-Carlo's seed (`--realism-seed`).
+    pub realism_seed: u64,
+    /// `--set`s applied to every scenario flown.
+    pub sets: Vec<String>,
 }
 
 /// The default law's options that `--compare` turns back one at a time: the column's name and
@@ -110,6 +117,8 @@ enum Role {
 #[derive(Clone, Debug)]
 pub struct Report {
     pub rows: Vec<Row>,
+    /// The realism study, where asked for (`--realism-study`).
+    pub realism: Vec<crate::realism_study::StudyRow>,
 }
 
 impl Report {
@@ -126,7 +135,7 @@ pub(crate) fn metric(s: &Summary, name: &str) -> Option<f64> {
 }
 
 /// Scenario-specific criteria: strikes damped, wind estimated with its sign.
-fn checks(s: &Scenario, out: &RunOutput) -> Vec<Check> {
+pub(crate) fn checks(s: &Scenario, out: &RunOutput) -> Vec<Check> {
     let mut c = Vec::new();
     let k = &s.criteria;
     if let Some(p) = &s.paper {
@@ -337,7 +346,7 @@ pub fn validate(out: &Path, overrides: &Overrides, options: &Options) -> Result<
         .into_iter()
         .filter(|n| options.only.is_empty() || options.only.iter().any(|o| o == n))
     {
-        let s = scenario::load_with(name, &[], overrides).map_err(|e| e.to_string())?;
+        let s = scenario::load_with(name, &options.sets, overrides).map_err(|e| e.to_string())?;
         jobs.push((s.clone(), Role::Main));
         if s.plant.kind == PlantKind::Mujoco {
             let mut r = s.clone();
@@ -352,8 +361,10 @@ pub fn validate(out: &Path, overrides: &Overrides, options: &Options) -> Result<
             }
             if s.controller.kind == LawKind::Ude {
                 for (i, (_, set)) in VARIANTS.iter().enumerate() {
-                    let r = scenario::load_with(name, &[set.to_string()], overrides)
-                        .map_err(|e| e.to_string())?;
+                    let mut sets = options.sets.clone();
+                    sets.push(set.to_string());
+                    let r =
+                        scenario::load_with(name, &sets, overrides).map_err(|e| e.to_string())?;
                     jobs.push((r, Role::Variant(i)));
                 }
             }
@@ -434,7 +445,19 @@ pub fn validate(out: &Path, overrides: &Overrides, options: &Options) -> Result<
     if options.videos {
         render_videos(out, &mut rows, progress)?;
     }
-    let report = Report { rows };
+    let realism = match options.realism_runs {
+        Some(runs) => crate::realism_study::study(
+            out,
+            overrides,
+            &options.sets,
+            &options.only,
+            runs,
+            options.realism_seed,
+            progress,
+        )?,
+        None => Vec::new(),
+    };
+    let report = Report { rows, realism };
     for (file, text) in [
         ("report.md", crate::report::markdown(&report)),
         ("report.html", crate::report::html(&report)),

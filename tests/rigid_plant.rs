@@ -110,6 +110,7 @@ fn a_build_without_mujoco_refuses_the_mujoco_plant_and_flies_the_rigid_one() {
         &qsls::scenario::Overrides {
             plant: Some(qsls::scenario::PlantKind::Mujoco),
             controller: None,
+            ..Default::default()
         },
     )
     .unwrap();

@@ -60,6 +60,7 @@ fn fly(extra: &[&str]) -> Vec<(String, Vec<String>, bool, f64)> {
                         &Overrides {
                             plant: Some(PlantKind::Rigid),
                             controller: None,
+                            ..Default::default()
                         },
                     )
                     .unwrap();
@@ -109,6 +110,7 @@ fn the_papers_fixed_gains_lose_hover_at_100_hz_with_true_states() {
         &Overrides {
             plant: Some(PlantKind::Rigid),
             controller: None,
+            ..Default::default()
         },
     )
     .unwrap();

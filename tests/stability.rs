@@ -50,6 +50,7 @@ fn hover(sets: &[&str]) -> scenario::Scenario {
         &scenario::Overrides {
             plant: Some(scenario::PlantKind::Rigid),
             controller: None,
+            ..Default::default()
         },
     )
     .unwrap()

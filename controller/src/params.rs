@@ -293,7 +293,8 @@ choice_conversions!(CableFeedforward);
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum GainSchedule {
-    /// The inner loops' gains ([`Gains::scaled`]) scaled by `s = min(1, τ_ref/(h/2 + τ_a))`, with `h` the declared
+    /// The inner loops' gains ([`Gains::scaled`]) scaled by `s = min(1, τ_ref/(h/2 + τ_a + L + Δ))`
+    /// (`L` the declared measurement latency, `Δ` the delay reserve, both 0 by default), with `h` the declared
     /// control period, `τ_a` the declared actuator lag and `τ_ref` = [`SCHEDULE_TAU_REF_S`]: the
     /// bandwidths shrink as the delay the law cannot see grows. Default.
     #[default]
@@ -466,6 +467,13 @@ pub struct LawOptions {
     /// `null` (default): in a scenario, its rigid plant's `plant.rate_loop.gains` (none on the
     /// analytic plant); elsewhere none.
     pub rate_loop_gains: Option<[f64; 3]>,
+    /// The age of the measurements when the law gets them plus the command link's delay, that
+    /// the law is declared to fly with [s] (a motion-capture pipeline's end-to-end latency; the
+    /// gain schedule counts it, docs/realism.md). `null` (default): 0.
+    pub measurement_latency_s: Option<f64>,
+    /// Delay the law is not told of that the gain schedule keeps margin for [s] (docs/realism.md:
+    /// 25 ms keeps every lab draw flying). `null` (default): 0.
+    pub delay_reserve_s: Option<f64>,
 }
 
 impl Default for LawOptions {
@@ -482,6 +490,8 @@ impl Default for LawOptions {
             velocity_cutoff_hz: None,
             attitude_prediction: AttitudePrediction::RateLoop,
             rate_loop_gains: None,
+            measurement_latency_s: None,
+            delay_reserve_s: None,
         }
     }
 }
@@ -501,7 +511,7 @@ pub struct UdeParams {
 impl LawOptions {
     /// What the law is declared to fly with that the FMU sets (its control period is the FMU's
     /// own `control_period`): the actuator lag and the velocity filter, `null` read as 0.
-    pub const DECLARED: [Field<LawOptions>; 5] = [
+    pub const DECLARED: [Field<LawOptions>; 7] = [
         Field {
             name: "actuator_lag_s",
             unit: "s",
@@ -541,6 +551,22 @@ impl LawOptions {
             doc: "Declared body-rate loop gain about body z (0: body rates as commanded)",
             get: |o| o.rate_loop_gains.map_or(0.0, |k| k[2]),
             set: |o, v| o.rate_loop_gains.get_or_insert([0.0; 3])[2] = v,
+        },
+        Field {
+            name: "measurement_latency_s",
+            unit: "s",
+            bound: Bound::non_negative(10.0),
+            doc: "Declared end-to-end latency of the measurements and the command link (the gain schedule counts it)",
+            get: |o| o.measurement_latency_s.unwrap_or(0.0),
+            set: |o, v| o.measurement_latency_s = Some(v),
+        },
+        Field {
+            name: "delay_reserve_s",
+            unit: "s",
+            bound: Bound::non_negative(10.0),
+            doc: "Unmodelled delay the gain schedule keeps margin for",
+            get: |o| o.delay_reserve_s.unwrap_or(0.0),
+            set: |o, v| o.delay_reserve_s = Some(v),
         },
     ];
 
@@ -584,8 +610,10 @@ impl LawOptions {
         match self.gain_schedule {
             GainSchedule::Fixed => 1.0,
             GainSchedule::ActuationDelay => {
-                let delay =
-                    self.control_period_s.unwrap_or(0.0) / 2.0 + self.actuator_lag_s.unwrap_or(0.0);
+                let delay = self.control_period_s.unwrap_or(0.0) / 2.0
+                    + self.actuator_lag_s.unwrap_or(0.0)
+                    + self.measurement_latency_s.unwrap_or(0.0)
+                    + self.delay_reserve_s.unwrap_or(0.0);
                 let tau_ref = if self.predictor_gains().is_some() {
                     SCHEDULE_TAU_REF_PREDICTED_S
                 } else {

@@ -162,6 +162,7 @@ fn compare_with(kind: PlantKind, seconds: f64, sets: &[&str]) -> f64 {
         &Overrides {
             plant: Some(kind),
             controller: None,
+            ..Default::default()
         },
     )
     .unwrap();

@@ -64,6 +64,7 @@ fn overrides_of(plant: Option<&str>, controller: Option<&str>) -> PyResult<Overr
             .map(LawKind::from_name)
             .transpose()
             .map_err(err)?,
+        ..Default::default()
     })
 }
 
