@@ -43,6 +43,9 @@ pub struct Realism {
     /// Motion-capture position noise per axis [m], in place of `sensing.position_noise_m`
     /// (`null`: the scenario's).
     pub mocap_position_noise_m: Option<f64>,
+    /// Motion-capture frame rate [Hz], where it is slower than the control rate: between frames
+    /// the law sees the last frame again (`null`: a frame at every control sample).
+    pub mocap_rate_hz: Option<f64>,
     /// Thrust delivered per thrust commanded, `k` (a thrust-map error). Ideal 1.
     pub thrust_scale: f64,
     /// Thrust lost per minute of flight at a fixed command, `σ` (battery sag) [1/min]. Ideal 0.
@@ -70,6 +73,7 @@ impl Default for Realism {
         Realism {
             mocap_latency_s: 0.0,
             mocap_position_noise_m: None,
+            mocap_rate_hz: None,
             thrust_scale: 1.0,
             battery_sag_per_min: 0.0,
             motor_time_constant_s: None,
@@ -97,6 +101,7 @@ enum RealismSpec {
 struct RealismFields {
     mocap_latency_s: f64,
     mocap_position_noise_m: Option<f64>,
+    mocap_rate_hz: Option<f64>,
     thrust_scale: f64,
     battery_sag_per_min: f64,
     motor_time_constant_s: Option<f64>,
@@ -114,6 +119,7 @@ impl Default for RealismFields {
         RealismFields {
             mocap_latency_s: r.mocap_latency_s,
             mocap_position_noise_m: r.mocap_position_noise_m,
+            mocap_rate_hz: r.mocap_rate_hz,
             thrust_scale: r.thrust_scale,
             battery_sag_per_min: r.battery_sag_per_min,
             motor_time_constant_s: r.motor_time_constant_s,
@@ -135,6 +141,7 @@ impl TryFrom<RealismSpec> for Realism {
             RealismSpec::Fields(f) => Ok(Realism {
                 mocap_latency_s: f.mocap_latency_s,
                 mocap_position_noise_m: f.mocap_position_noise_m,
+                mocap_rate_hz: f.mocap_rate_hz,
                 thrust_scale: f.thrust_scale,
                 battery_sag_per_min: f.battery_sag_per_min,
                 motor_time_constant_s: f.motor_time_constant_s,
@@ -206,7 +213,10 @@ impl Effect {
     /// Copy this effect's part of `from` into `to`.
     fn copy(self, from: &Realism, to: &mut Realism) {
         match self {
-            Effect::MocapLatency => to.mocap_latency_s = from.mocap_latency_s,
+            Effect::MocapLatency => {
+                to.mocap_latency_s = from.mocap_latency_s;
+                to.mocap_rate_hz = from.mocap_rate_hz;
+            }
             Effect::MocapNoise => to.mocap_position_noise_m = from.mocap_position_noise_m,
             Effect::ThrustMap => to.thrust_scale = from.thrust_scale,
             Effect::BatterySag => to.battery_sag_per_min = from.battery_sag_per_min,
@@ -284,6 +294,7 @@ impl Realism {
         Realism {
             mocap_latency_s: 0.010,
             mocap_position_noise_m: Some(5e-4),
+            mocap_rate_hz: Some(100.0),
             thrust_scale: 0.95,
             battery_sag_per_min: 0.02,
             motor_time_constant_s: Some(0.025),
@@ -324,6 +335,7 @@ impl Realism {
         let realism = Realism {
             mocap_latency_s: u(r.mocap_latency_s),
             mocap_position_noise_m: Some(u(r.mocap_position_noise_m)),
+            mocap_rate_hz: Some(100.0),
             thrust_scale: u(r.thrust_scale),
             battery_sag_per_min: u(r.battery_sag_per_min),
             motor_time_constant_s: Some(u(r.motor_time_constant_s)),
@@ -395,6 +407,9 @@ impl Realism {
 
     pub fn validate(&self) -> Result<(), String> {
         check_fields("realism.", &Self::FIELDS, self)?;
+        if let Some(v) = self.mocap_rate_hz {
+            Bound::positive(1e6).check("realism.mocap_rate_hz", "Hz", v)?;
+        }
         if let Some(v) = self.mocap_position_noise_m {
             Bound::non_negative(1.0).check("realism.mocap_position_noise_m", "m", v)?;
         }
@@ -417,6 +432,8 @@ pub struct RealismState {
     seen: VecDeque<(f64, Measurement)>,
     /// The commands computed at the last control samples, oldest first.
     sent: VecDeque<(f64, Command)>,
+    /// The last motion-capture frame and its index (`mocap_rate_hz`).
+    frame: Option<(i64, Measurement)>,
 }
 
 impl RealismState {
@@ -426,6 +443,7 @@ impl RealismState {
             rng: ChaCha8Rng::seed_from_u64(cfg.seed),
             seen: VecDeque::new(),
             sent: VecDeque::new(),
+            frame: None,
         }
     }
 
@@ -433,6 +451,20 @@ impl RealismState {
     /// interpolated between control samples (positions, velocities; the attitude along the
     /// geodesic); before the first sample is `L` old, the first sample.
     pub fn delayed(&mut self, t: f64, now: Measurement) -> Measurement {
+        // a slower frame rate than the control's: the last frame until the next one
+        let now = match self.cfg.mocap_rate_hz {
+            Some(rate) => {
+                let index = (t * rate + 1e-9).floor() as i64;
+                match self.frame {
+                    Some((i, held)) if i == index => held,
+                    _ => {
+                        self.frame = Some((index, now));
+                        now
+                    }
+                }
+            }
+            None => now,
+        };
         let latency = self.cfg.mocap_latency_s;
         if latency <= 0.0 {
             return now;
@@ -550,6 +582,24 @@ mod tests {
             let expect = at((i as f64 - 3.0).max(0.0));
             assert_eq!(seen.load_position, expect.load_position, "sample {i}");
             assert!((seen.attitude - expect.attitude).norm() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn a_slower_motion_capture_holds_its_last_frame() {
+        let h = 0.01;
+        let mut r = RealismState::new(&Realism {
+            mocap_rate_hz: Some(50.0),
+            ..Realism::default()
+        });
+        for i in 0..10 {
+            let seen = r.delayed(i as f64 * h, at(i as f64));
+            // a frame every 20 ms: samples 0, 2, 4, ... are new, the odd ones repeat them
+            assert_eq!(
+                seen.load_position,
+                at((i - i % 2) as f64).load_position,
+                "sample {i}"
+            );
         }
     }
 
