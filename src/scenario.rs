@@ -235,13 +235,7 @@ pub fn load_with(
 ) -> Result<Scenario, ScenarioError> {
     let mut all = Vec::with_capacity(sets.len() + 1);
     if let Some(p) = overrides.realism {
-        // the profile's fields, so that a later `--set realism.FIELD=...` finds them
-        let fields = Realism::profile(p.name())
-            .and_then(|r| serde_json::to_string(&r).map_err(|e| e.to_string()));
-        all.push(format!(
-            "realism={}",
-            fields.map_err(ScenarioError::Invalid)?
-        ));
+        all.push(format!("realism=\"{}\"", p.name()));
     }
     all.extend(sets.iter().cloned());
     let mut s = load(name_or_path, &all)?;
@@ -265,6 +259,13 @@ pub fn parse(text: &str, sets: &[String]) -> Result<Scenario, ScenarioError> {
         serde_json::to_value(&base).map_err(|e| ScenarioError::Invalid(e.to_string()))?;
     for set in sets {
         apply_set(&mut value, set)?;
+        // a realism profile's name becomes its fields, so that a later set can change one
+        if let Some(name) = value.get("realism").and_then(Value::as_str) {
+            let fields = Realism::profile(name)
+                .and_then(|r| serde_json::to_value(r).map_err(|e| e.to_string()))
+                .map_err(ScenarioError::Invalid)?;
+            value["realism"] = fields;
+        }
     }
     let s: Scenario =
         serde_path_to_error::deserialize(value).map_err(|e| ScenarioError::JsonAfterSet {

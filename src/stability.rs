@@ -76,6 +76,13 @@ impl ClosedLoopMap {
     /// for a law without UDE filters (`geometric`) or with a numerical differentiator
     /// (`ude-numdiff`: its state is not linearised).
     pub fn new(s: &Scenario) -> Result<Self, String> {
+        if !s.realism.is_ideal() {
+            return Err(
+                "qsls stability linearises the ideal loop; the realism's latency, link, drag and \
+                 gyro are not in its map (set realism to \"ideal\", or fly the scenario)"
+                    .into(),
+            );
+        }
         match s.controller.kind {
             LawKind::Geometric | LawKind::UdeNumdiff => {
                 return Err(format!(

@@ -171,6 +171,18 @@ fn a_bad_realism_is_refused_by_name() {
         .unwrap_err()
         .to_string();
     assert!(err.contains("ideal or lab"), "{err}");
+    // a profile by name, then one of its values changed
+    let s = scenario::load_with(
+        "hover",
+        &["realism=\"lab\"".into(), "realism.drag=false".into()],
+        &Overrides::default(),
+    )
+    .unwrap();
+    assert!(!s.realism.drag);
+    assert_eq!(s.realism.mocap_latency_s, Realism::lab().mocap_latency_s);
+    // the linearisation is of the ideal loop, and says so
+    let err = qsls::stability::analyse(&s).unwrap_err();
+    assert!(err.contains("ideal loop"), "{err}");
     let err = scenario::load_with(
         "hover",
         &["realism.mocap_latency_s=-1".into()],
