@@ -250,7 +250,9 @@ pub fn markdown(r: &Report) -> String {
 
 /// Where the paper's figure falls against a band.
 fn band_verdict(paper: f64, b: &Band) -> &'static str {
-    if paper < b.p5 {
+    if b.p5.is_nan() {
+        "no band (no run flew)"
+    } else if paper < b.p5 {
         "below the band"
     } else if paper > b.p95 {
         "above the band"
@@ -304,10 +306,15 @@ pub fn realism_tables(r: &Report) -> String {
             let Some(b) = &row.band else { continue };
             let ideal = row.cases.first().map_or(f64::NAN, |(_, s)| row.value(s));
             let (paper, verdict) = match &row.scenario.paper {
-                Some(p) => (
-                    format!("{:.2} cm ({})", p.value * 100.0, p.source),
-                    band_verdict(p.value, b).to_string(),
-                ),
+                Some(p) => {
+                    let mut paper = format!("{:.2} cm ({})", p.value * 100.0, p.source);
+                    let mut verdict = band_verdict(p.value, b).to_string();
+                    for o in &p.others {
+                        let _ = write!(paper, "; {} {:.2} cm", o.source, o.value * 100.0);
+                        let _ = write!(verdict, "; {} {}", o.source, band_verdict(o.value, b));
+                    }
+                    (paper, verdict)
+                }
                 None => ("–".into(), "–".into()),
             };
             let _ = writeln!(

@@ -195,6 +195,18 @@ pub struct PaperResult {
     /// A `summary.json` field, e.g. `mean_load_error_m`.
     pub metric: String,
     pub value: f64,
+    /// The same figure the paper gives for the laws it compares with (its [29], [16]).
+    #[serde(default)]
+    pub others: Vec<PaperFigure>,
+}
+
+/// A figure the paper gives for another law, by its reference.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PaperFigure {
+    /// The law's reference in the paper, e.g. `[29]`.
+    pub source: String,
+    pub value: f64,
 }
 
 /// The names of the built-in scenarios.
