@@ -35,7 +35,7 @@ use std::collections::VecDeque;
 /// The imperfections of one flight. [`Realism::default`] is the ideal loop (every effect off),
 /// [`Realism::lab`] the documented lab profile.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default, try_from = "RealismSpec")]
+#[serde(deny_unknown_fields, default)]
 pub struct Realism {
     /// Motion-capture latency `L` [s]: the law at `t` sees the sensor's output of `t - L`.
     /// Ideal 0.
@@ -92,67 +92,14 @@ impl Default for Realism {
 #[serde(untagged)]
 enum RealismSpec {
     Named(String),
-    Fields(RealismFields),
+    Fields(Realism),
 }
 
-/// [`Realism`]'s fields, for [`RealismSpec`] (the same struct without the `try_from`).
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields, default)]
-struct RealismFields {
-    mocap_latency_s: f64,
-    mocap_position_noise_m: Option<f64>,
-    mocap_rate_hz: Option<f64>,
-    thrust_scale: f64,
-    battery_sag_per_min: f64,
-    motor_time_constant_s: Option<f64>,
-    drag: bool,
-    rotor_drag_n_s_m: f64,
-    gyro_bias_rad_s: [f64; 3],
-    gyro_noise_rad_s: f64,
-    command_delay_s: f64,
-    seed: u64,
-}
-
-impl Default for RealismFields {
-    fn default() -> Self {
-        let r = Realism::default();
-        RealismFields {
-            mocap_latency_s: r.mocap_latency_s,
-            mocap_position_noise_m: r.mocap_position_noise_m,
-            mocap_rate_hz: r.mocap_rate_hz,
-            thrust_scale: r.thrust_scale,
-            battery_sag_per_min: r.battery_sag_per_min,
-            motor_time_constant_s: r.motor_time_constant_s,
-            drag: r.drag,
-            rotor_drag_n_s_m: r.rotor_drag_n_s_m,
-            gyro_bias_rad_s: r.gyro_bias_rad_s,
-            gyro_noise_rad_s: r.gyro_noise_rad_s,
-            command_delay_s: r.command_delay_s,
-            seed: r.seed,
-        }
-    }
-}
-
-impl TryFrom<RealismSpec> for Realism {
-    type Error = String;
-    fn try_from(spec: RealismSpec) -> Result<Self, String> {
-        match spec {
-            RealismSpec::Named(name) => Realism::profile(&name),
-            RealismSpec::Fields(f) => Ok(Realism {
-                mocap_latency_s: f.mocap_latency_s,
-                mocap_position_noise_m: f.mocap_position_noise_m,
-                mocap_rate_hz: f.mocap_rate_hz,
-                thrust_scale: f.thrust_scale,
-                battery_sag_per_min: f.battery_sag_per_min,
-                motor_time_constant_s: f.motor_time_constant_s,
-                drag: f.drag,
-                rotor_drag_n_s_m: f.rotor_drag_n_s_m,
-                gyro_bias_rad_s: f.gyro_bias_rad_s,
-                gyro_noise_rad_s: f.gyro_noise_rad_s,
-                command_delay_s: f.command_delay_s,
-                seed: f.seed,
-            }),
-        }
+/// A scenario's `realism`: `"ideal"`, `"lab"` or the fields (`#[serde(deserialize_with)]`).
+pub fn deserialize<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Realism, D::Error> {
+    match RealismSpec::deserialize(d)? {
+        RealismSpec::Named(name) => Realism::profile(&name).map_err(serde::de::Error::custom),
+        RealismSpec::Fields(r) => Ok(r),
     }
 }
 

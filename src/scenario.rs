@@ -108,7 +108,7 @@ pub struct Scenario {
     pub criteria: Criteria,
     /// The lab's imperfections of sensing and actuation (`"ideal"`, the default, `"lab"`, or
     /// the fields; docs/realism.md).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::realism::deserialize")]
     pub realism: Realism,
 }
 
