@@ -16,8 +16,9 @@ SSP := target/fmu/qsls-closed-loop.ssp
 
 all: build
 
+# (The Python module itself is built by maturin, above: not again here.)
 build: setup
-	$(CARGO) build --release --workspace
+	$(CARGO) build --release --workspace --exclude qsls-python
 
 # The project's Python tooling (fmpy, numpy, pytest, mujoco, gymnasium, maturin), pinned in requirements.txt.
 $(VENV)/.installed: requirements.txt
@@ -33,21 +34,22 @@ $(MUJOCO_LIB): $(VENV)/.installed
 	cp "$$($(PY) -c 'import mujoco, os; print(os.path.dirname(mujoco.__file__))')/libmujoco.so.3.17.0" $(MUJOCO_DIR)/
 	ln -sf libmujoco.so.3.17.0 $(MUJOCO_LIB)
 
-# cargo-zigbuild (pinned), which links the FMU libraries with Zig (the ziglang wheel in the
-# virtualenv) against glibc 2.17, installed into the project's .tools/.
-TOOLS := .tools
-ZIGBUILD := $(TOOLS)/bin/cargo-zigbuild
-$(ZIGBUILD):
-	$(CARGO) install cargo-zigbuild --version 0.25.0 --locked --root $(TOOLS)
+# cargo-zigbuild (pinned in requirements.txt, a prebuilt binary from PyPI), which links the FMU
+# libraries with Zig (the ziglang wheel) against glibc 2.17, both in the virtualenv.
+ZIGBUILD := $(VENV)/bin/cargo-zigbuild
+$(ZIGBUILD): $(VENV)/.installed
 
 # The qsls Python package (python/: PyO3 + maturin) into .venv, rebuilt when a source changes.
 # The virtualenv already has maturin and mujoco (requirements.txt), so no build isolation; a
-# fresh virtualenv elsewhere needs only `pip install ./python` (docs/python.md).
+# fresh virtualenv elsewhere needs only `pip install ./python` (docs/python.md). It links the
+# MuJoCo library `make setup` placed, under the name the workspace's builds use, so that the
+# crates both build share one compilation in target/.
 PY_QSLS := $(VENV)/.qsls-python-installed
 PY_QSLS_SOURCES := $(shell find src controller/src mujoco_plant/src python/src python/pysrc python/build_backend \
   -name '*.rs' -o -name '*.py' -o -name '*.pyi' 2>/dev/null) python/Cargo.toml python/pyproject.toml Cargo.lock
-$(PY_QSLS): $(VENV)/.installed $(PY_QSLS_SOURCES)
-	$(PY) -m pip install --quiet --disable-pip-version-check --no-build-isolation --no-deps --force-reinstall ./python
+$(PY_QSLS): $(VENV)/.installed $(MUJOCO_LIB) $(PY_QSLS_SOURCES)
+	MUJOCO_DYNAMIC_LINK_DIR="$(CURDIR)/$(MUJOCO_DIR)" \
+	  $(PY) -m pip install --quiet --disable-pip-version-check --no-build-isolation --no-deps --force-reinstall ./python
 	touch $@
 
 # Headless rendering for `qsls animate`: Mesa's EGL, from Debian. Installed where apt-get can
@@ -111,7 +113,7 @@ FMU_LIBDIR := target/fmu-libdir
 # the closed loop as an SSP; also refreshes the committed modelDescription.xml.
 fmu: build
 	@mkdir -p target/fmu
-	@if PATH="$(CURDIR)/$(TOOLS)/bin:$(CURDIR)/$(VENV)/bin:$$PATH" $(CARGO) zigbuild --release --lib \
+	@if PATH="$(CURDIR)/$(VENV)/bin:$$PATH" $(CARGO) zigbuild --release --lib \
 	      -p qsls-fmu -p qsls-plant-fmu --target $(ZIG_TARGET); then \
 	  echo "target/x86_64-unknown-linux-gnu/release" > $(FMU_LIBDIR); echo "$(ZIG_TARGET)" > $(FMU_LIBDIR).target; \
 	else \
@@ -139,4 +141,4 @@ bench:
 
 clean:
 	$(CARGO) clean
-	rm -rf $(OUT) $(VENV) $(TOOLS)
+	rm -rf $(OUT) $(VENV)

@@ -95,10 +95,14 @@ pub struct Options {
 
 /// The default law's options that `--compare` turns back one at a time: the column's name and
 /// its `--set` (docs/control-law.md §11).
-pub const VARIANTS: [(&str, &str); 3] = [
+pub const VARIANTS: [(&str, &str); 4] = [
     (
         "ude, attitude measured",
         "controller.options.attitude_prediction=\"off\"",
+    ),
+    (
+        "ude, velocities measured",
+        "controller.options.velocity_estimate=\"measured\"",
     ),
     ("ude, mass told", "controller.options.load_mass=\"told\""),
     ("ude, l told", "controller.options.cable_length=\"told\""),

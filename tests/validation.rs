@@ -106,17 +106,21 @@ fn validation_holds_the_papers_experimental_results_and_comparison_and_writes_th
     for r in &report.rows {
         assert_eq!(
             r.variants.iter().map(|v| v.0).collect::<Vec<_>>(),
-            [0, 1, 2],
+            [0, 1, 2, 3],
             "{}",
             r.summary.scenario
         );
     }
     let mean = |name: &str, i: usize| row(name).variants[i].1.mean_load_error_m;
     assert!(mean("exp-wind", 0) != row("exp-wind").summary.mean_load_error_m);
-    // (told the wrong 0.03 kg instead of estimating it: 1.89x the error, measured 33.99 mm
-    // against 17.96)
+    // (the motion-capture velocities as they come instead of the law's observer,
+    // docs/control-law.md §13: measured 17.96 mm against 1.70)
     assert!(
-        mean("exp-lissajous-1.0", 1) > 1.5 * row("exp-lissajous-1.0").summary.mean_load_error_m
+        mean("exp-lissajous-1.0", 1) > 5.0 * row("exp-lissajous-1.0").summary.mean_load_error_m
+    );
+    // (told the wrong 0.03 kg instead of estimating it: measured 35.41 mm against 1.70)
+    assert!(
+        mean("exp-lissajous-1.0", 2) > 5.0 * row("exp-lissajous-1.0").summary.mean_load_error_m
     );
     assert_eq!(row("exp-strikes").checks.len(), 4);
     // 2 signs, 2 estimates within 10 % of the external-force part, 4 recoveries

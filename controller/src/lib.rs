@@ -11,6 +11,8 @@
 //! - [`state`]: the byte format of a controller's saved state.
 //! - [`types`]: measurement, command, diagnostics, the [`types::Controller`] interface.
 //! - [`ude`]: the control law, eqs (10)-(21) as corrected in docs/control-law.md.
+//! - [`predictor`], [`velocity_observer`], [`estimators`]: what the law estimates beside the
+//!   UDEs (the attitude still owed, the velocities without the filter's lag, `ℓ`, `m_L`).
 //! - [`geometric`]: the baseline of Sreenath, Lee and Kumar (CDC 2013).
 //!
 //! Frame: the paper's inertial frame, `e3` down, gravity `+g e3`. No I/O in this crate.
@@ -29,13 +31,14 @@ pub mod trajectory;
 pub mod trajectory_spec;
 pub mod types;
 pub mod ude;
+pub mod velocity_observer;
 
 pub use choice::Choice;
 pub use geometric::{GeometricController, GeometricGains, GeometricParams};
 pub use law::{LawKind, LawSpec};
 pub use params::{
     AttitudePrediction, CableFeedforward, CableLengthSource, DerivativeModel, GainSchedule, Gains,
-    LawOptions, LoadMassSource, ModelParams, UdeParams,
+    LawOptions, LoadMassSource, ModelParams, UdeParams, VelocityEstimate,
 };
 pub use trajectory::{Trajectory, TrajectoryPoint};
 pub use trajectory_spec::{TrajectoryKind, TrajectorySpec};

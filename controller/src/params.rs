@@ -347,6 +347,40 @@ impl Choice for AttitudePrediction {
 }
 choice_conversions!(AttitudePrediction);
 
+/// Which velocities the law uses where a motion-capture loop's velocity filter is declared
+/// (docs/control-law.md §13).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum VelocityEstimate {
+    /// The law's own observer: the declared filter (`options.velocity_cutoff_hz`) run on the
+    /// measured positions with the law's estimated accelerations, which shows the velocities
+    /// without the filter's lag. Inactive where no filter is declared (true velocities). Default.
+    #[default]
+    Observer,
+    /// The measured velocities as they come.
+    Measured,
+}
+
+impl Choice for VelocityEstimate {
+    const WHAT: &'static str = "velocity estimate";
+    const ALL: &'static [Self] = &[VelocityEstimate::Observer, VelocityEstimate::Measured];
+    fn name(self) -> &'static str {
+        match self {
+            VelocityEstimate::Observer => "observer",
+            VelocityEstimate::Measured => "measured",
+        }
+    }
+    fn help(self) -> &'static str {
+        match self {
+            VelocityEstimate::Observer => {
+                "the declared velocity filter run on the measured positions with the law's estimated accelerations (no filter lag)"
+            }
+            VelocityEstimate::Measured => "the measured velocities",
+        }
+    }
+}
+choice_conversions!(VelocityEstimate);
+
 impl Choice for GainSchedule {
     const WHAT: &'static str = "gain schedule";
     const ALL: &'static [Self] = &[GainSchedule::ActuationDelay, GainSchedule::Fixed];
@@ -462,6 +496,14 @@ pub struct LawOptions {
     pub velocity_cutoff_hz: Option<f64>,
     /// Which attitude the law sees. Default `rate-loop` (the predicted one).
     pub attitude_prediction: AttitudePrediction,
+    /// Which velocities the law uses under a declared velocity filter. Default `observer`.
+    pub velocity_estimate: VelocityEstimate,
+    /// The velocity observer's jump threshold `θ` [m] (docs/control-law.md §13): an innovation
+    /// `i` whose distance over the sample `|i| h` is beyond `θ` is taken in with a larger gain,
+    /// beyond `2θ` whole (a strike the law's model cannot predict); 0: always at the filter's
+    /// own rate. Default 0.003, about four times the norm of the innovation's noise with a
+    /// 0.3 mm motion capture (`√6 · 0.3` mm), at any sample rate.
+    pub velocity_jump_m: f64,
     /// The airframe's body-rate loop gains `K` the law is declared to fly with [1/s]
     /// (`Ω̇ = K(ω_Q - Ω)` before the motors), `[0, 0, 0]` for none (body rates as commanded).
     /// `null` (default): in a scenario, its rigid plant's `plant.rate_loop.gains` (none on the
@@ -489,6 +531,8 @@ impl Default for LawOptions {
             actuator_lag_s: None,
             velocity_cutoff_hz: None,
             attitude_prediction: AttitudePrediction::RateLoop,
+            velocity_estimate: VelocityEstimate::Observer,
+            velocity_jump_m: 0.003,
             rate_loop_gains: None,
             measurement_latency_s: None,
             delay_reserve_s: None,
@@ -511,7 +555,7 @@ pub struct UdeParams {
 impl LawOptions {
     /// What the law is declared to fly with that the FMU sets (its control period is the FMU's
     /// own `control_period`): the actuator lag and the velocity filter, `null` read as 0.
-    pub const DECLARED: [Field<LawOptions>; 7] = [
+    pub const DECLARED: [Field<LawOptions>; 8] = [
         Field {
             name: "actuator_lag_s",
             unit: "s",
@@ -568,6 +612,14 @@ impl LawOptions {
             get: |o| o.delay_reserve_s.unwrap_or(0.0),
             set: |o, v| o.delay_reserve_s = Some(v),
         },
+        Field {
+            name: "velocity_jump_m",
+            unit: "m",
+            bound: Bound::non_negative(10.0),
+            doc: "The velocity observer's jump threshold: an innovation whose distance over a sample is beyond it is taken in faster, beyond twice it whole (0: always at the filter's rate)",
+            get: |o| o.velocity_jump_m,
+            set: |o, v| o.velocity_jump_m = v,
+        },
     ];
 
     pub const FIELDS: [Field<LawOptions>; 1] = [field!(
@@ -601,6 +653,15 @@ impl LawOptions {
     pub fn predictor_gains(&self) -> Option<[f64; 3]> {
         match (self.attitude_prediction, self.rate_loop_gains) {
             (AttitudePrediction::RateLoop, Some(k)) if k.iter().all(|&g| g > 0.0) => Some(k),
+            _ => None,
+        }
+    }
+
+    /// The declared velocity filter's cut-off [Hz] where the law runs its velocity observer
+    /// (docs/control-law.md §13).
+    pub fn observer_cutoff_hz(&self) -> Option<f64> {
+        match (self.velocity_estimate, self.velocity_cutoff_hz) {
+            (VelocityEstimate::Observer, Some(f)) if f > 0.0 => Some(f),
             _ => None,
         }
     }

@@ -19,7 +19,7 @@ use controller::state::StateReader;
 const MAGIC: &[u8; 8] = b"QSLSFMU\0";
 /// 5: the model's clock moved into its own bytes (4 kept `t0`, `time` and the sample index
 /// here; 3 serialised the UDE law's filters field by field).
-const VERSION: u32 = 5;
+const VERSION: u32 = 6;
 
 fn state_code(s: State) -> u8 {
     match s {

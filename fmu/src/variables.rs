@@ -16,7 +16,7 @@ use controller::fields::{Bound, Field};
 use controller::{
     AttitudePrediction, CableFeedforward, CableLengthSource, Choice, DerivativeModel, GainSchedule,
     Gains, GeometricGains, LawKind, LawOptions, LawSpec, LoadMassSource, ModelParams,
-    TrajectoryKind,
+    TrajectoryKind, VelocityEstimate,
 };
 pub use qsls_fmi::variables::{Builder, Causality, EnumType, Kind, UNITS, Variability, Variable};
 use std::sync::OnceLock;
@@ -36,6 +36,7 @@ pub enum Bind {
     CableLength,
     LoadMass,
     AttitudePrediction,
+    VelocityEstimate,
 }
 
 impl Bind {
@@ -54,6 +55,7 @@ impl Bind {
             Bind::CableLength => spec.options.cable_length.value() as f64,
             Bind::LoadMass => spec.options.load_mass.value() as f64,
             Bind::AttitudePrediction => spec.options.attitude_prediction.value() as f64,
+            Bind::VelocityEstimate => spec.options.velocity_estimate.value() as f64,
         }
     }
 
@@ -77,6 +79,9 @@ impl Bind {
             Bind::LoadMass => spec.options.load_mass = LoadMassSource::try_from(e)?,
             Bind::AttitudePrediction => {
                 spec.options.attitude_prediction = AttitudePrediction::try_from(e)?
+            }
+            Bind::VelocityEstimate => {
+                spec.options.velocity_estimate = VelocityEstimate::try_from(e)?
             }
         }
         Ok(())
@@ -483,6 +488,13 @@ fn build() -> Variables {
         spec.options.attitude_prediction,
         "Which attitude the ude law sees: the measured one, or the one its held body-rate commands will reach through the declared rate loop and motors",
         Some(Bind::AttitudePrediction),
+    );
+    b.choice(
+        "options.velocity_estimate",
+        "VelocityEstimate",
+        spec.options.velocity_estimate,
+        "Which velocities the ude law uses under a declared velocity filter (options.velocity_cutoff_hz): the measured ones, or its own observer's, without the filter's lag",
+        Some(Bind::VelocityEstimate),
     );
     b.choice(
         "options.cable_feedforward",

@@ -120,10 +120,11 @@ fn every_start_value_and_range_in_the_xml_is_the_rust_default_and_validation() {
             );
         }
     }
-    // model (4), gains (10), yaw, options (14: numdiff cut-off, actuator lag, velocity cut-off,
-    // three rate loop gains, measurement latency, delay reserve, derivatives, cable feedforward,
-    // gain schedule, cable length, load mass, attitude prediction), law, geometric (5)
-    assert_eq!(bound_count, 35);
+    // model (4), gains (10), yaw, options (16: numdiff cut-off, actuator lag, velocity cut-off,
+    // three rate loop gains, measurement latency, delay reserve, velocity jump, derivatives,
+    // cable feedforward, gain schedule, cable length, load mass, attitude prediction, velocity
+    // estimate), law, geometric (5)
+    assert_eq!(bound_count, 37);
 }
 
 #[test]

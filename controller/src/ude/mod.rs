@@ -35,6 +35,7 @@ use crate::types::{
     Command, ControlError, ControlOutput, Controller, Diagnostics, LawTerms, Measurement, UdeTerms,
     check_inputs,
 };
+use crate::velocity_observer::VelocityObserver;
 use nalgebra::{Matrix3, Vector3};
 
 mod filters;
@@ -45,7 +46,7 @@ use filters::varpi;
 pub use numdiff::NumericalDerivatives;
 
 /// Format of [`UdeController::save_state`]: 2 adds the cable-length and load-mass estimates.
-const STATE_VERSION: u32 = 3;
+const STATE_VERSION: u32 = 4;
 
 /// Jets carry orders 0..=3 (`F⃛_xd` is the highest derivative the law needs).
 pub const ORDERS: usize = 4;
@@ -200,6 +201,8 @@ pub struct UdeController {
     numerical: Option<NumericalDerivatives>,
     /// The attitude prediction (`options.attitude_prediction`, where a rate loop is declared).
     predictor: Option<AttitudePredictor>,
+    /// The velocity observer (`options.velocity_estimate`, where a filter is declared).
+    velocity_observer: Option<VelocityObserver>,
 }
 
 impl UdeController {
@@ -213,6 +216,7 @@ impl UdeController {
             filters: None,
             numerical: None,
             predictor: None,
+            velocity_observer: None,
         }
     }
 
@@ -236,6 +240,9 @@ impl UdeController {
         if let Some(p) = &self.predictor {
             x.extend(p.to_vector());
         }
+        if let Some(e) = &self.velocity_observer {
+            x.extend(e.to_vector());
+        }
         Some(x)
     }
 
@@ -247,6 +254,7 @@ impl UdeController {
             + (o.cable_length == CableLengthSource::Measured) as usize
             + (o.load_mass == LoadMassSource::Estimated) as usize * LoadMassEstimate::LEN
             + o.predictor_gains().is_some() as usize * AttitudePredictor::LEN
+            + o.observer_cutoff_hz().is_some() as usize * VelocityObserver::LEN
     }
 
     /// Set the filters from [`UdeController::filter_vector`]'s numbers, as last updated at `t`.
@@ -280,6 +288,12 @@ impl UdeController {
         self.predictor = o
             .predictor_gains()
             .map(|k| AttitudePredictor::from_vector(t, rest, &k, tau_a));
+        if self.predictor.is_some() {
+            rest = &rest[AttitudePredictor::LEN..];
+        }
+        self.velocity_observer = o
+            .observer_cutoff_hz()
+            .map(|_| VelocityObserver::from_vector(t, rest));
         let v = |i: usize| Vector3::new(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
         self.filters = Some(UdeFilters::from_vectors(t, std::array::from_fn(v)));
         Ok(())
@@ -738,6 +752,21 @@ impl UdeController {
         next
     }
 
+    /// The load's and the quadrotor's accelerations as the law estimates them after an update,
+    /// for the velocity observer (§13, [`VelocityObserver`]), world frame [m/s²]: the
+    /// disturbance-aware model's `a_L = a_X + c_L`, `a_Q = a_L - ℓ(a_Y + c_C)`; with the other
+    /// models the UDEs' `a_L = F_xd/m_L + g e3 + Δ̂_L`, `a_Q = a_L - ℓ(a_C + Δ̂_C)`.
+    fn estimated_accelerations(&self) -> (Vector3<f64>, Vector3<f64>) {
+        let Some(f) = &self.filters else {
+            return (Vector3::zeros(), Vector3::zeros());
+        };
+        let (a_l, y_c_rate) = match self.params.options.derivatives {
+            DerivativeModel::DisturbanceAware => (f.a_x + f.c_l, f.a_y + f.c_c),
+            _ => (f.a_l + f.delta_l, f.a_c + f.delta_c),
+        };
+        (a_l, a_l - y_c_rate * self.model.ell)
+    }
+
     /// What the update computed, for logs and plots.
     fn diagnostics(x: &ModelState, law: &LawJets, r: &Vector3<f64>) -> Diagnostics {
         Diagnostics {
@@ -814,19 +843,28 @@ impl Controller for UdeController {
                 .unwrap_or_else(|| AttitudePredictor::start(t))
                 .advance(t, &k, tau_a)
         });
-        let predicted;
-        let m_law = match &predictor {
-            Some(p) => {
-                predicted = Measurement {
-                    attitude: p.predicted(&m.attitude),
-                    ..*m
-                };
-                &predicted
-            }
-            None => m,
-        };
-        match self.update_law(t, m_law, reference) {
+        // §13: the velocities without the filter's lag
+        let positions = (m.load_position, m.quad_position);
+        let observer = o
+            .observer_cutoff_hz()
+            .map(|f| match &self.velocity_observer {
+                Some(e) => e.advance(t, positions, f, o.velocity_jump_m),
+                None => VelocityObserver::start(t, positions, (m.load_velocity, m.quad_velocity)),
+            });
+        let mut m_law = *m;
+        if let Some(p) = &predictor {
+            m_law.attitude = p.predicted(&m.attitude);
+        }
+        if let Some(e) = &observer {
+            (m_law.load_velocity, m_law.quad_velocity) = (e.v_l, e.v_q);
+        }
+        match self.update_law(t, &m_law, reference) {
             Ok(mut out) => {
+                self.velocity_observer = observer.map(|mut e| {
+                    let (a_l, a_q) = self.estimated_accelerations();
+                    e.hold(a_l, a_q);
+                    e
+                });
                 self.cable_length = cable_length;
                 self.predictor = predictor.map(|mut p| {
                     p.u = out.command.body_rates;
@@ -859,6 +897,7 @@ impl Controller for UdeController {
         self.cable_length = None;
         self.load_mass = None;
         self.predictor = None;
+        self.velocity_observer = None;
         self.model = self.params.model;
     }
 
@@ -866,13 +905,14 @@ impl Controller for UdeController {
         "ude"
     }
 
-    /// Format 3 (formats 1 and 2 are refused): the four UDE filters (`t`, `Δ̂_L`, `Δ̂_C`, `y_L`, `y_C`,
+    /// Format 4 (formats 1 to 3 are refused): the four UDE filters (`t`, `Δ̂_L`, `Δ̂_C`, `y_L`, `y_C`,
     /// `a_L`, `a_C`, `c_L`, `c_C`, `a_X`, `a_Y`, and the rates of `a_X`, `a_Y`), then the
     /// numerical differentiator (`t`, the last samples of `F_xd`, `ω_d`, `r_d`, their filtered
     /// rates, the valid samples seen of each), then the cable-length estimate (`ℓ̂`, `t`, the
     /// last plausible sample's `t`, the plausible time), then the load-mass estimate (`t`, then
     /// `LoadMassEstimate::to_vector`), then the attitude predictor (`t`, then
-    /// `AttitudePredictor::to_vector`), each after a presence flag.
+    /// `AttitudePredictor::to_vector`), then the velocity observer (`t`, then
+    /// `VelocityObserver::to_vector`), each after a presence flag.
     fn save_state(&self) -> Vec<u8> {
         let mut w = StateWriter::new(self.name(), STATE_VERSION);
         match &self.filters {
@@ -923,6 +963,16 @@ impl Controller for UdeController {
                 w.u8(1);
                 w.f64(p.t);
                 for v in p.to_vector() {
+                    w.f64(v);
+                }
+            }
+        }
+        match &self.velocity_observer {
+            None => w.u8(0),
+            Some(e) => {
+                w.u8(1);
+                w.f64(e.t);
+                for v in e.to_vector() {
                     w.f64(v);
                 }
             }
@@ -991,10 +1041,23 @@ impl Controller for UdeController {
         } else {
             None
         };
+        let velocity_observer = if r.flag("velocity observer")? {
+            let t = r.f64()?;
+            let mut x = [0.0; VelocityObserver::LEN];
+            for v in x.iter_mut() {
+                *v = r.f64()?;
+            }
+            if self.params.options.observer_cutoff_hz().is_none() {
+                return Err("the state has a velocity observer, this law has none".into());
+            }
+            Some(VelocityObserver::from_vector(t, &x))
+        } else {
+            None
+        };
         r.finish()?;
         (self.filters, self.numerical) = (filters, numerical);
         (self.cable_length, self.load_mass) = (cable_length, load_mass);
-        self.predictor = predictor;
+        (self.predictor, self.velocity_observer) = (predictor, velocity_observer);
         Ok(())
     }
 

@@ -1,0 +1,244 @@
+//! The law's own velocity observer on the motion-capture positions (docs/control-law.md §13):
+//! the motion-capture loop's velocity filter with the law's estimate of the accelerations
+//! driving it, so that what the bodies are known to do shows without the filter's lag.
+
+use nalgebra::Vector3;
+
+/// A velocity observer per body: the first-order filter of a motion-capture loop, predicted
+/// with the accelerations the law estimates.
+///
+/// A motion-capture loop differences positions over one sample `h` and low-passes the result,
+/// `v̂_k = v̂_{k-1} + α(z_k - v̂_{k-1})`, `z_k = (p_k - p_{k-1})/h`, `α = 1 - e^{-2π f_c h}`: its
+/// `v̂` trails the velocity by `h/2 + (1 - α)h/α` (11.4 ms at 100 Hz and 15 Hz), and the law's
+/// backstepping feeds that lag back. The observer runs the same filter with the acceleration
+/// `a` the law expects over the sample:
+///
+/// `ṽ_k = ṽ_{k-1} + h a_{k-1} + α (z_k - ṽ_{k-1} - h a_{k-1}/2)`
+///
+/// (the prediction `ṽ + h a`, corrected by the measured mean velocity over the sample against
+/// the predicted one, `ṽ + h a/2`). Where `a` is the true acceleration (held over the sample),
+/// `ṽ` is the velocity with no lag and the filter's noise rejection: the same as the measured
+/// `v̂` plus what its filter still owes, `c_k = v_k - v̂_k = (1 - α)c_{k-1} + h(1 - α/2)a_{k-1}`
+/// (`ṽ_k = v̂_k + c_k` exactly, by induction). Where `a` is wrong (a gust not yet estimated),
+/// the correction takes the error out at the filter's own rate `α`: no worse than `v̂`. A
+/// jump no model predicts (a strike: 1 m/s in a sample) shows as an innovation
+/// `i = z - ṽ - h a/2` far above the noise; where the distance it stands for over the sample,
+/// `|i| h`, is beyond a threshold `θ` [m] the gain rises to take it in:
+/// `β = α + (1 - α) clamp((|i| h - θ)/θ, 0, 1)`, the whole innovation beyond `2θ` (`θ = 0`:
+/// `β = α` always). In distance, the threshold stands against the positions' noise whatever
+/// the sample rate.
+///
+/// The accelerations are the law's estimates after its update at `t_{k-1}` (world frame):
+/// with the disturbance-aware model (§4.3), the load's `a_L = T_x n/m_L + g e3 + a_L,att + c_L`
+/// (its filter's model plus its constant: the load's acceleration with the disturbance the
+/// model has learnt) and the cable's `ẏ_C = a_Y + c_C`; with the other models, the UDEs'
+/// `a_L = F_xd/m_L + g e3 + Δ̂_L` (16), (14) and `ẏ_C = a_C + Δ̂_C`. The quadrotor's follows
+/// from `p_Q = p_L + ℓ n`: `a_Q = a_L + ℓ n̈`, `n̈ = -ẏ_C` (`y_C = S(n)ω = -ṅ`).
+/// Units: m, m/s, m/s².
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VelocityObserver {
+    /// Time of the last update [s].
+    pub t: f64,
+    /// The load's and the quadrotor's measured positions at `t` [m].
+    pub p_l: Vector3<f64>,
+    pub p_q: Vector3<f64>,
+    /// The observed velocities at `t` [m/s].
+    pub v_l: Vector3<f64>,
+    pub v_q: Vector3<f64>,
+    /// The accelerations held since `t` [m/s²].
+    pub a_l: Vector3<f64>,
+    pub a_q: Vector3<f64>,
+}
+
+impl VelocityObserver {
+    /// Numbers in [`VelocityObserver::to_vector`]: `p_L`, `p_Q`, `ṽ_L`, `ṽ_Q`, `a_L`, `a_Q`.
+    pub const LEN: usize = 18;
+
+    /// Started on a measurement (its positions and velocities), no acceleration held.
+    pub fn start(
+        t: f64,
+        (p_l, p_q): (Vector3<f64>, Vector3<f64>),
+        (v_l, v_q): (Vector3<f64>, Vector3<f64>),
+    ) -> Self {
+        let zero = Vector3::zeros();
+        VelocityObserver {
+            t,
+            p_l,
+            p_q,
+            v_l,
+            v_q,
+            a_l: zero,
+            a_q: zero,
+        }
+    }
+
+    /// The observer at `t` given the positions measured then, for a filter of cut-off
+    /// `cutoff_hz` [Hz] and a jump threshold `jump` [m] (unchanged where `t` is not later
+    /// than the last update).
+    pub fn advance(
+        &self,
+        t: f64,
+        (p_l, p_q): (Vector3<f64>, Vector3<f64>),
+        cutoff_hz: f64,
+        jump: f64,
+    ) -> Self {
+        let h = t - self.t;
+        if !(h > 0.0) {
+            return *self;
+        }
+        let alpha = -(-2.0 * std::f64::consts::PI * cutoff_hz * h).exp_m1();
+        let step = |v: &Vector3<f64>, a: &Vector3<f64>, p0: &Vector3<f64>, p1: &Vector3<f64>| {
+            let innovation = (p1 - p0) / h - v - a * (h / 2.0);
+            let beta = if jump > 0.0 {
+                let w = ((innovation.norm() * h - jump) / jump).clamp(0.0, 1.0);
+                alpha + (1.0 - alpha) * w
+            } else {
+                alpha
+            };
+            v + a * h + innovation * beta
+        };
+        VelocityObserver {
+            t,
+            p_l,
+            p_q,
+            v_l: step(&self.v_l, &self.a_l, &self.p_l, &p_l),
+            v_q: step(&self.v_q, &self.a_q, &self.p_q, &p_q),
+            ..*self
+        }
+    }
+
+    /// Hold the accelerations the law estimates now, each where it is finite (else zero).
+    pub fn hold(&mut self, a_l: Vector3<f64>, a_q: Vector3<f64>) {
+        let finite = |v: Vector3<f64>| {
+            if v.iter().all(|x| x.is_finite()) {
+                v
+            } else {
+                Vector3::zeros()
+            }
+        };
+        (self.a_l, self.a_q) = (finite(a_l), finite(a_q));
+    }
+
+    /// `p_L`, `p_Q`, `ṽ_L`, `ṽ_Q`, `a_L`, `a_Q`.
+    pub fn to_vector(&self) -> [f64; Self::LEN] {
+        let mut x = [0.0; Self::LEN];
+        let vs = [self.p_l, self.p_q, self.v_l, self.v_q, self.a_l, self.a_q];
+        for (i, v) in vs.iter().enumerate() {
+            x[3 * i..3 * i + 3].copy_from_slice(v.as_slice());
+        }
+        x
+    }
+
+    /// From [`VelocityObserver::to_vector`]'s numbers, as last updated at `t`.
+    pub fn from_vector(t: f64, x: &[f64]) -> Self {
+        let v = |i: usize| Vector3::new(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
+        VelocityObserver {
+            t,
+            p_l: v(0),
+            p_q: v(1),
+            v_l: v(2),
+            v_q: v(3),
+            a_l: v(4),
+            a_q: v(5),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The motion-capture loop of `src/sensing.rs` without noise: backward difference, then the
+    /// first-order low-pass.
+    fn filtered(
+        v_prev: Vector3<f64>,
+        p0: Vector3<f64>,
+        p1: Vector3<f64>,
+        h: f64,
+        f: f64,
+    ) -> Vector3<f64> {
+        let alpha = 1.0 - (-2.0 * std::f64::consts::PI * f * h).exp();
+        v_prev + ((p1 - p0) / h - v_prev) * alpha
+    }
+
+    #[test]
+    fn observer_told_the_accelerations_has_no_lag() {
+        // accelerations held over each sample: the observer told them recovers the true
+        // velocity to rounding, while the filter alone lags it
+        let (h, f) = (0.01, 15.0);
+        let accel = |k: usize| {
+            let k = k as f64;
+            Vector3::new((k * 0.07).sin() * 3.0, 1.0, -(k * 0.13).cos())
+        };
+        let (mut p, mut v) = (Vector3::new(0.1, -0.2, -1.0), Vector3::new(0.3, 0.0, 0.1));
+        let mut v_hat = v;
+        let mut obs = VelocityObserver::start(0.0, (p, p), (v, v));
+        let mut worst_filter: f64 = 0.0;
+        for k in 0..300 {
+            let a = accel(k);
+            obs.hold(a, a);
+            let p1 = p + v * h + a * (h * h / 2.0);
+            let v1 = v + a * h;
+            v_hat = filtered(v_hat, p, p1, h, f);
+            obs = obs.advance((k + 1) as f64 * h, (p1, p1), f, 0.0);
+            (p, v) = (p1, v1);
+            assert!(
+                (obs.v_l - v).norm() < 1e-10,
+                "sample {k}: {} against {}",
+                obs.v_l,
+                v
+            );
+            worst_filter = worst_filter.max((v_hat - v).norm());
+        }
+        // the filter's lag: about 11 ms times |a| of about 3 m/s²
+        assert!(
+            worst_filter > 0.02,
+            "the filter alone lags by {worst_filter} m/s"
+        );
+    }
+
+    #[test]
+    fn observer_told_no_acceleration_is_the_motion_capture_filter() {
+        let (h, f) = (0.01, 15.0);
+        let mut p = Vector3::zeros();
+        let v0 = Vector3::new(0.5, 0.0, 0.0);
+        let (mut v_hat, mut obs) = (v0, VelocityObserver::start(0.0, (p, p), (v0, v0)));
+        for k in 0..100 {
+            let k1 = (k + 1) as f64;
+            let p1 = Vector3::new((k1 * 0.1).sin(), (k1 * 0.05).cos(), 0.01 * k1);
+            v_hat = filtered(v_hat, p, p1, h, f);
+            obs = obs.advance(k1 * h, (p1, p1), f, 0.0);
+            p = p1;
+            assert!((obs.v_l - v_hat).norm() < 1e-12 && (obs.v_q - v_hat).norm() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn a_jump_beyond_twice_the_threshold_is_taken_whole_and_noise_below_it_is_filtered() {
+        let (h, f, jump) = (0.01, 15.0, 0.003);
+        let alpha = 1.0 - (-2.0 * std::f64::consts::PI * f * h).exp();
+        let p0 = Vector3::zeros();
+        let obs = VelocityObserver::start(0.0, (p0, p0), (Vector3::zeros(), Vector3::zeros()));
+        // the load moves 1 m/s in x over the sample (a strike), the quadrotor 0.1 m/s
+        let (pl, pq) = (Vector3::new(0.01, 0.0, 0.0), Vector3::new(0.001, 0.0, 0.0));
+        let next = obs.advance(h, (pl, pq), f, jump);
+        assert!(
+            (next.v_l - Vector3::new(1.0, 0.0, 0.0)).norm() < 1e-12,
+            "{}",
+            next.v_l
+        );
+        assert!(
+            (next.v_q - Vector3::new(0.1 * alpha, 0.0, 0.0)).norm() < 1e-12,
+            "{}",
+            next.v_q
+        );
+        // between θ and 2θ: the gain in between
+        let half = obs.advance(h, (Vector3::new(0.0045, 0.0, 0.0), pq), f, jump);
+        let w = (0.45 * h - jump) / jump;
+        let beta = alpha + (1.0 - alpha) * w;
+        assert!((half.v_l.x - 0.45 * beta).abs() < 1e-12, "{}", half.v_l.x);
+        // no threshold: the filter's rate whatever the innovation
+        let plain = obs.advance(h, (pl, pq), f, 0.0);
+        assert!((plain.v_l.x - alpha).abs() < 1e-12);
+    }
+}
