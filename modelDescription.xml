@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QslsUdeController" guid="{d4b6c5c9-041f-b658-b6ea-e8f1816b1357}" description="UDE-based robust controller for a quadrotor with a cable-slung load: measured load and quadrotor states in, thrust and body-rate command out" generationTool="qsls-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="QslsUdeController" guid="{8eb0154e-9b08-f656-8193-449f300d132c}" description="UDE-based robust controller for a quadrotor with a cable-slung load: measured load and quadrotor states in, thrust and body-rate command out" generationTool="qsls-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="QslsUdeController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -389,40 +389,43 @@
     <!-- index 94 --><ScalarVariable name="options.velocity_jump_m" valueReference="93" causality="parameter" variability="fixed" initial="exact" description="The velocity observer's jump threshold: an innovation whose distance over a sample is beyond it is taken in faster, beyond twice it whole (0: always at the filter's rate)">
       <Real unit="m" start="0.003" min="0.0" max="10.0"/>
     </ScalarVariable>
-    <!-- index 95 --><ScalarVariable name="options.gain_schedule" valueReference="94" causality="parameter" variability="fixed" initial="exact" description="How the ude law's inner gains follow the declared control period and actuator lag: 0 actuation-delay, 1 fixed">
+    <!-- index 95 --><ScalarVariable name="options.velocity_observer_hz" valueReference="94" causality="parameter" variability="fixed" initial="exact" description="The velocity observer's own cut-off (0: the declared filter's, which makes it the measured velocity plus the filter's lag)">
+      <Real unit="Hz" start="10.0" min="0.0" max="1000000.0"/>
+    </ScalarVariable>
+    <!-- index 96 --><ScalarVariable name="options.gain_schedule" valueReference="95" causality="parameter" variability="fixed" initial="exact" description="How the ude law's inner gains follow the declared control period and actuator lag: 0 actuation-delay, 1 fixed">
       <Enumeration declaredType="GainSchedule" start="0"/>
     </ScalarVariable>
-    <!-- index 96 --><ScalarVariable name="options.cable_length" valueReference="95" causality="parameter" variability="fixed" initial="exact" description="Which cable length the ude law uses: 0 measured, 1 told">
+    <!-- index 97 --><ScalarVariable name="options.cable_length" valueReference="96" causality="parameter" variability="fixed" initial="exact" description="Which cable length the ude law uses: 0 measured, 1 told">
       <Enumeration declaredType="CableLengthSource" start="0"/>
     </ScalarVariable>
-    <!-- index 97 --><ScalarVariable name="options.load_mass" valueReference="96" causality="parameter" variability="fixed" initial="exact" description="Which load mass the ude law uses: 0 estimated, 1 told">
+    <!-- index 98 --><ScalarVariable name="options.load_mass" valueReference="97" causality="parameter" variability="fixed" initial="exact" description="Which load mass the ude law uses: 0 estimated, 1 told">
       <Enumeration declaredType="LoadMassSource" start="0"/>
     </ScalarVariable>
-    <!-- index 98 --><ScalarVariable name="options.attitude_prediction" valueReference="97" causality="parameter" variability="fixed" initial="exact" description="Which attitude the ude law sees: the measured one, or the one its held body-rate commands will reach through the declared rate loop and motors: 0 rate-loop, 1 off">
+    <!-- index 99 --><ScalarVariable name="options.attitude_prediction" valueReference="98" causality="parameter" variability="fixed" initial="exact" description="Which attitude the ude law sees: the measured one, or the one its held body-rate commands will reach through the declared rate loop and motors: 0 rate-loop, 1 off">
       <Enumeration declaredType="AttitudePrediction" start="0"/>
     </ScalarVariable>
-    <!-- index 99 --><ScalarVariable name="options.velocity_estimate" valueReference="98" causality="parameter" variability="fixed" initial="exact" description="Which velocities the ude law uses under a declared velocity filter (options.velocity_cutoff_hz): the measured ones, or its own observer's, without the filter's lag: 0 observer, 1 measured">
+    <!-- index 100 --><ScalarVariable name="options.velocity_estimate" valueReference="99" causality="parameter" variability="fixed" initial="exact" description="Which velocities the ude law uses under a declared velocity filter (options.velocity_cutoff_hz): the measured ones, or its own observer's, without the filter's lag: 0 observer, 1 measured">
       <Enumeration declaredType="VelocityEstimate" start="0"/>
     </ScalarVariable>
-    <!-- index 100 --><ScalarVariable name="options.cable_feedforward" valueReference="99" causality="parameter" variability="fixed" initial="exact" description="Coefficient of n_d in W: 0 unit, 1 k-n">
+    <!-- index 101 --><ScalarVariable name="options.cable_feedforward" valueReference="100" causality="parameter" variability="fixed" initial="exact" description="Coefficient of n_d in W: 0 unit, 1 k-n">
       <Enumeration declaredType="CableFeedforward" start="0"/>
     </ScalarVariable>
-    <!-- index 101 --><ScalarVariable name="controller.law" valueReference="100" causality="parameter" variability="fixed" initial="exact" description="The control law: 0 ude, 1 ude-disturbance-free, 2 nominal, 3 ude-numdiff, 4 ude-paper, 5 geometric">
+    <!-- index 102 --><ScalarVariable name="controller.law" valueReference="101" causality="parameter" variability="fixed" initial="exact" description="The control law: 0 ude, 1 ude-disturbance-free, 2 nominal, 3 ude-numdiff, 4 ude-paper, 5 geometric">
       <Enumeration declaredType="LawKind" start="0"/>
     </ScalarVariable>
-    <!-- index 102 --><ScalarVariable name="geometric.k_x" valueReference="101" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: load position gain k_x">
+    <!-- index 103 --><ScalarVariable name="geometric.k_x" valueReference="102" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: load position gain k_x">
       <Real unit="N/m" start="0.52" min="0.0" max="1000000.0"/>
     </ScalarVariable>
-    <!-- index 103 --><ScalarVariable name="geometric.k_v" valueReference="102" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: load velocity gain k_v">
+    <!-- index 104 --><ScalarVariable name="geometric.k_v" valueReference="103" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: load velocity gain k_v">
       <Real unit="N.s/m" start="0.52" min="0.0" max="1000000.0"/>
     </ScalarVariable>
-    <!-- index 104 --><ScalarVariable name="geometric.k_q" valueReference="103" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: cable direction gain k_q">
+    <!-- index 105 --><ScalarVariable name="geometric.k_q" valueReference="104" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: cable direction gain k_q">
       <Real unit="N" start="8.064" min="0.0" max="1000000.0"/>
     </ScalarVariable>
-    <!-- index 105 --><ScalarVariable name="geometric.k_omega" valueReference="104" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: cable rate gain k_omega">
+    <!-- index 106 --><ScalarVariable name="geometric.k_omega" valueReference="105" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: cable rate gain k_omega">
       <Real unit="N.s" start="2.016" min="0.0" max="1000000.0"/>
     </ScalarVariable>
-    <!-- index 106 --><ScalarVariable name="geometric.k_r" valueReference="105" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: attitude gain k_R of the body-rate command">
+    <!-- index 107 --><ScalarVariable name="geometric.k_r" valueReference="106" causality="parameter" variability="tunable" initial="exact" description="Geometric baseline: attitude gain k_R of the body-rate command">
       <Real unit="1/s" start="10.0" min="0.0" max="1000000.0"/>
     </ScalarVariable>
   </ModelVariables>

@@ -114,11 +114,11 @@ fn validation_holds_the_papers_experimental_results_and_comparison_and_writes_th
     let mean = |name: &str, i: usize| row(name).variants[i].1.mean_load_error_m;
     assert!(mean("exp-wind", 0) != row("exp-wind").summary.mean_load_error_m);
     // (the motion-capture velocities as they come instead of the law's observer,
-    // docs/control-law.md §13: measured 17.96 mm against 1.70)
+    // docs/control-law.md §13: measured 17.96 mm against 1.74)
     assert!(
         mean("exp-lissajous-1.0", 1) > 5.0 * row("exp-lissajous-1.0").summary.mean_load_error_m
     );
-    // (told the wrong 0.03 kg instead of estimating it: measured 35.41 mm against 1.70)
+    // (told the wrong 0.03 kg instead of estimating it: measured 35.02 mm against 1.74)
     assert!(
         mean("exp-lissajous-1.0", 2) > 5.0 * row("exp-lissajous-1.0").summary.mean_load_error_m
     );

@@ -504,6 +504,12 @@ pub struct LawOptions {
     /// own rate. Default 0.003, about four times the norm of the innovation's noise with a
     /// 0.3 mm motion capture (`√6 · 0.3` mm), at any sample rate.
     pub velocity_jump_m: f64,
+    /// The velocity observer's own cut-off `f_o` [Hz] (docs/control-law.md §13): its gain is
+    /// `β = 1 - e^{-2π f_o h}`; 0 takes the declared filter's `options.velocity_cutoff_hz`, with
+    /// which the observer is exactly the measured velocity plus what the filter still owes it.
+    /// Default 10: below the filter's 15 Hz, since the lag the lower gain would add is the
+    /// modelled acceleration's, which the observer predicts.
+    pub velocity_observer_hz: f64,
     /// The airframe's body-rate loop gains `K` the law is declared to fly with [1/s]
     /// (`Ω̇ = K(ω_Q - Ω)` before the motors), `[0, 0, 0]` for none (body rates as commanded).
     /// `null` (default): in a scenario, its rigid plant's `plant.rate_loop.gains` (none on the
@@ -533,6 +539,7 @@ impl Default for LawOptions {
             attitude_prediction: AttitudePrediction::RateLoop,
             velocity_estimate: VelocityEstimate::Observer,
             velocity_jump_m: 0.003,
+            velocity_observer_hz: 10.0,
             rate_loop_gains: None,
             measurement_latency_s: None,
             delay_reserve_s: None,
@@ -555,7 +562,7 @@ pub struct UdeParams {
 impl LawOptions {
     /// What the law is declared to fly with that the FMU sets (its control period is the FMU's
     /// own `control_period`): the actuator lag and the velocity filter, `null` read as 0.
-    pub const DECLARED: [Field<LawOptions>; 8] = [
+    pub const DECLARED: [Field<LawOptions>; 9] = [
         Field {
             name: "actuator_lag_s",
             unit: "s",
@@ -620,6 +627,14 @@ impl LawOptions {
             get: |o| o.velocity_jump_m,
             set: |o, v| o.velocity_jump_m = v,
         },
+        Field {
+            name: "velocity_observer_hz",
+            unit: "Hz",
+            bound: Bound::non_negative(1e6),
+            doc: "The velocity observer's own cut-off (0: the declared filter's, which makes it the measured velocity plus the filter's lag)",
+            get: |o| o.velocity_observer_hz,
+            set: |o, v| o.velocity_observer_hz = v,
+        },
     ];
 
     pub const FIELDS: [Field<LawOptions>; 1] = [field!(
@@ -657,11 +672,17 @@ impl LawOptions {
         }
     }
 
-    /// The declared velocity filter's cut-off [Hz] where the law runs its velocity observer
-    /// (docs/control-law.md §13).
+    /// The velocity observer's cut-off [Hz] where the law runs it (a velocity filter is
+    /// declared; docs/control-law.md §13).
     pub fn observer_cutoff_hz(&self) -> Option<f64> {
         match (self.velocity_estimate, self.velocity_cutoff_hz) {
-            (VelocityEstimate::Observer, Some(f)) if f > 0.0 => Some(f),
+            (VelocityEstimate::Observer, Some(f)) if f > 0.0 => {
+                Some(if self.velocity_observer_hz > 0.0 {
+                    self.velocity_observer_hz
+                } else {
+                    f
+                })
+            }
             _ => None,
         }
     }

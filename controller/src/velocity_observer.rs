@@ -10,22 +10,25 @@ use nalgebra::Vector3;
 /// A motion-capture loop differences positions over one sample `h` and low-passes the result,
 /// `v̂_k = v̂_{k-1} + α(z_k - v̂_{k-1})`, `z_k = (p_k - p_{k-1})/h`, `α = 1 - e^{-2π f_c h}`: its
 /// `v̂` trails the velocity by `h/2 + (1 - α)h/α` (11.4 ms at 100 Hz and 15 Hz), and the law's
-/// backstepping feeds that lag back. The observer runs the same filter with the acceleration
-/// `a` the law expects over the sample:
+/// backstepping feeds that lag back. The observer runs a filter of the same form, of its own
+/// cut-off `f_o` (`β = 1 - e^{-2π f_o h}`), with the acceleration `a` the law expects over the
+/// sample:
 ///
-/// `ṽ_k = ṽ_{k-1} + h a_{k-1} + α (z_k - ṽ_{k-1} - h a_{k-1}/2)`
+/// `ṽ_k = ṽ_{k-1} + h a_{k-1} + β (z_k - ṽ_{k-1} - h a_{k-1}/2)`
 ///
 /// (the prediction `ṽ + h a`, corrected by the measured mean velocity over the sample against
-/// the predicted one, `ṽ + h a/2`). Where `a` is the true acceleration (held over the sample),
+/// the predicted one, `ṽ + h a/2`). With `β = α`, where `a` is the true acceleration (held over the sample),
 /// `ṽ` is the velocity with no lag and the filter's noise rejection: the same as the measured
 /// `v̂` plus what its filter still owes, `c_k = v_k - v̂_k = (1 - α)c_{k-1} + h(1 - α/2)a_{k-1}`
 /// (`ṽ_k = v̂_k + c_k` exactly, by induction). Where `a` is wrong (a gust not yet estimated),
-/// the correction takes the error out at the filter's own rate `α`: no worse than `v̂`. A
+/// the correction takes the error out at the rate `β`. Since the lag a smaller `β` adds is
+/// only the unpredicted acceleration's, `f_o` may be below the filter's (the default, 10 Hz
+/// against 15). A
 /// jump no model predicts (a strike: 1 m/s in a sample) shows as an innovation
 /// `i = z - ṽ - h a/2` far above the noise; where the distance it stands for over the sample,
 /// `|i| h`, is beyond a threshold `θ` [m] the gain rises to take it in:
-/// `β = α + (1 - α) clamp((|i| h - θ)/θ, 0, 1)`, the whole innovation beyond `2θ` (`θ = 0`:
-/// `β = α` always). In distance, the threshold stands against the positions' noise whatever
+/// `β + (1 - β) clamp((|i| h - θ)/θ, 0, 1)`, the whole innovation beyond `2θ` (`θ = 0`: `β`
+/// always). In distance, the threshold stands against the positions' noise whatever
 /// the sample rate.
 ///
 /// The accelerations are the law's estimates after its update at `t_{k-1}` (world frame):
@@ -72,9 +75,9 @@ impl VelocityObserver {
         }
     }
 
-    /// The observer at `t` given the positions measured then, for a filter of cut-off
-    /// `cutoff_hz` [Hz] and a jump threshold `jump` [m] (unchanged where `t` is not later
-    /// than the last update).
+    /// The observer at `t` given the positions measured then, for its cut-off `cutoff_hz` [Hz]
+    /// (`f_o`) and a jump threshold `jump` [m] (unchanged where `t` is not later than the last
+    /// update).
     pub fn advance(
         &self,
         t: f64,
@@ -86,14 +89,14 @@ impl VelocityObserver {
         if !(h > 0.0) {
             return *self;
         }
-        let alpha = -(-2.0 * std::f64::consts::PI * cutoff_hz * h).exp_m1();
+        let beta0 = -(-2.0 * std::f64::consts::PI * cutoff_hz * h).exp_m1();
         let step = |v: &Vector3<f64>, a: &Vector3<f64>, p0: &Vector3<f64>, p1: &Vector3<f64>| {
             let innovation = (p1 - p0) / h - v - a * (h / 2.0);
             let beta = if jump > 0.0 {
                 let w = ((innovation.norm() * h - jump) / jump).clamp(0.0, 1.0);
-                alpha + (1.0 - alpha) * w
+                beta0 + (1.0 - beta0) * w
             } else {
-                alpha
+                beta0
             };
             v + a * h + innovation * beta
         };

@@ -120,11 +120,11 @@ fn every_start_value_and_range_in_the_xml_is_the_rust_default_and_validation() {
             );
         }
     }
-    // model (4), gains (10), yaw, options (16: numdiff cut-off, actuator lag, velocity cut-off,
-    // three rate loop gains, measurement latency, delay reserve, velocity jump, derivatives,
+    // model (4), gains (10), yaw, options (17: numdiff cut-off, actuator lag, velocity cut-off,
+    // three rate loop gains, measurement latency, delay reserve, velocity jump, observer cut-off, derivatives,
     // cable feedforward, gain schedule, cable length, load mass, attitude prediction, velocity
     // estimate), law, geometric (5)
-    assert_eq!(bound_count, 37);
+    assert_eq!(bound_count, 38);
 }
 
 #[test]
