@@ -10,6 +10,8 @@ OUT ?= out
 
 FMU := target/fmu/QslsUdeController.fmu
 PLANT_FMU := target/fmu/QslsPlant.fmu
+FMU3 := target/fmu/QslsUdeController-fmi3.fmu
+PLANT_FMU3 := target/fmu/QslsPlant-fmi3.fmu
 SSP := target/fmu/qsls-closed-loop.ssp
 
 .PHONY: all build setup gl-check browser-check test test-without-mujoco demo bench clean fmu readme-gif
@@ -18,7 +20,7 @@ all: build
 
 # (The Python module itself is built by maturin, above: not again here.)
 build: setup
-	$(CARGO) build --release --workspace --exclude qsls-python
+	$(CARGO) build --release --workspace --exclude qsls-python --exclude qsls-fmu3 --exclude qsls-plant-fmu3
 
 # The project's Python tooling (fmpy, numpy, pytest, mujoco, gymnasium, maturin), pinned in requirements.txt.
 $(VENV)/.installed: requirements.txt
@@ -109,8 +111,9 @@ demo: fmu
 ZIG_TARGET := x86_64-unknown-linux-gnu.2.17
 FMU_LIBDIR := target/fmu-libdir
 
-# The controller and the plant as FMI 2.0 Co-Simulation FMUs (the plant FMU carries MuJoCo), and
-# the closed loop as an SSP; also refreshes the committed modelDescription.xml.
+# The controller and the plant as FMI 2.0 Co-Simulation FMUs (the plant FMU carries MuJoCo), the
+# closed loop as an SSP, and both FMUs again as FMI 3.0 Co-Simulation FMUs (*-fmi3.fmu); also
+# refreshes the committed modelDescription.xml (the FMI 2.0 controller's).
 fmu: build
 	@mkdir -p target/fmu
 	@if PATH="$(CURDIR)/$(VENV)/bin:$$PATH" $(CARGO) zigbuild --release --lib \
@@ -128,6 +131,17 @@ fmu: build
 	target/release/package-plant-fmu $(PLANT_FMU) --mujoco $(MUJOCO_DIR)/libmujoco.so.3.17.0 \
 	  --add-binary "$$(cat $(FMU_LIBDIR).target)" "$$(cat $(FMU_LIBDIR))/libqsls_plant_fmu.so"
 	target/release/package-ssp $(FMU) $(PLANT_FMU) $(SSP)
+	@# the FMI 3.0 FMUs: the same models through the FMI 3.0 C ABI, built in a cargo run of their
+	@# own so that their libraries link the models without the FMI 2.0 functions
+	@if [ "$$(cat $(FMU_LIBDIR).target)" = "$(ZIG_TARGET)" ]; then \
+	  PATH="$(CURDIR)/$(VENV)/bin:$$PATH" $(CARGO) zigbuild --release --lib -p qsls-fmu3 -p qsls-plant-fmu3 --target $(ZIG_TARGET); \
+	else \
+	  $(CARGO) build --release --lib -p qsls-fmu3 -p qsls-plant-fmu3; \
+	fi
+	target/release/package-fmu $(FMU3) --fmi3 \
+	  --add-binary "$$(cat $(FMU_LIBDIR).target)" "$$(cat $(FMU_LIBDIR))/libqsls_fmu3.so"
+	target/release/package-plant-fmu $(PLANT_FMU3) --fmi3 --mujoco $(MUJOCO_DIR)/libmujoco.so.3.17.0 \
+	  --add-binary "$$(cat $(FMU_LIBDIR).target)" "$$(cat $(FMU_LIBDIR))/libqsls_plant_fmu3.so"
 
 # The README's first picture: 12 s of exp-lissajous-1.0 on MuJoCo in its steady state (from
 # 30 s), rendered by qsls animate.

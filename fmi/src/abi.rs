@@ -7,7 +7,7 @@
 #![allow(non_snake_case, non_camel_case_types, clippy::missing_safety_doc)]
 
 use crate::instance::{
-    Instance, LogSink, Logger, MAGIC, Snapshot, State, Status, emit, resource_path,
+    Instance, LogSink, Logger, MAGIC, Snapshot, Standard, State, Status, emit, resource_path,
 };
 use crate::model::{FmuModel, check_vr};
 use crate::snapshot;
@@ -34,15 +34,15 @@ pub struct fmi2CallbackFunctions {
 
 use State::*;
 /// States in which each group of calls is allowed (FMI 2.0.4, Table in 4.2.4).
-const SETTABLE: &[State] = &[Instantiated, InitializationMode, StepComplete];
-const GETTABLE: &[State] = &[
+pub(crate) const SETTABLE: &[State] = &[Instantiated, InitializationMode, StepComplete];
+pub(crate) const GETTABLE: &[State] = &[
     InitializationMode,
     StepComplete,
     StepFailed,
     Terminated,
     Error,
 ];
-const STATE_IO: &[State] = &[
+pub(crate) const STATE_IO: &[State] = &[
     Instantiated,
     InitializationMode,
     StepComplete,
@@ -50,10 +50,10 @@ const STATE_IO: &[State] = &[
     Terminated,
     Error,
 ];
-const STATUS_QUERY: &[State] = &[StepComplete, StepFailed, Terminated];
-const ANY: &[State] = STATE_IO;
+pub(crate) const STATUS_QUERY: &[State] = &[StepComplete, StepFailed, Terminated];
+pub(crate) const ANY: &[State] = STATE_IO;
 
-fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
+pub(crate) fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
     p.downcast_ref::<&str>()
         .map(|s| s.to_string())
         .or_else(|| p.downcast_ref::<String>().cloned())
@@ -61,7 +61,10 @@ fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
 }
 
 /// The instance behind `c`, if it is one of ours and alive.
-unsafe fn instance<'a, M: FmuModel>(c: fmi2Component, func: &str) -> Option<&'a mut Instance<M>> {
+pub(crate) unsafe fn instance<'a, M: FmuModel>(
+    c: fmi2Component,
+    func: &str,
+) -> Option<&'a mut Instance<M>> {
     if c.is_null() {
         eprintln!("qsls FMU: {func} called with a NULL instance");
         return None;
@@ -77,7 +80,7 @@ unsafe fn instance<'a, M: FmuModel>(c: fmi2Component, func: &str) -> Option<&'a 
 }
 
 /// The guard every exported function runs in.
-fn guarded<M: FmuModel>(
+pub(crate) fn guarded<M: FmuModel>(
     c: fmi2Component,
     func: &str,
     allowed: &[State],
@@ -109,7 +112,7 @@ fn guarded<M: FmuModel>(
 }
 
 /// A slice from a C array, None if the pointer is NULL while `n > 0`.
-unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
+pub(crate) unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
     if n == 0 {
         Some(&[])
     } else if p.is_null() {
@@ -120,7 +123,7 @@ unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
     }
 }
 
-unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
+pub(crate) unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
     if n == 0 {
         Some(&mut [])
     } else if p.is_null() {
@@ -131,7 +134,7 @@ unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
     }
 }
 
-unsafe fn string(p: fmi2String) -> Option<String> {
+pub(crate) unsafe fn string(p: fmi2String) -> Option<String> {
     if p.is_null() {
         return None;
     }
@@ -163,10 +166,7 @@ pub unsafe fn fmi2Instantiate<M: FmuModel>(
         }
         // SAFETY: non-NULL, points to the host's fmi2CallbackFunctions.
         let f = unsafe { &*functions };
-        let sink = LogSink {
-            logger: f.logger,
-            env: f.component_environment,
-        };
+        let sink = LogSink::fmi2(f.logger, f.component_environment);
         let fail = |name: &str, msg: &str| {
             emit(
                 &sink,
@@ -425,16 +425,22 @@ pub fn fmi2SetString<M: FmuModel>(
     no_such_type::<M>(c, "fmi2SetString", SETTABLE, vr, nvr)
 }
 
-pub fn fmi2GetFMUstate<M: FmuModel>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    guarded::<M>(c, "fmi2GetFMUstate", STATE_IO, |inst| {
+/// The FMU-state functions of both standards (`fmi2GetFMUstate` / `fmi3GetFMUState`, ...): the
+/// same snapshots, named by `func` in the log, serialised in `standard`'s format.
+pub(crate) fn get_fmu_state<M: FmuModel>(
+    c: *mut c_void,
+    func: &str,
+    state: *mut *mut c_void,
+) -> c_int {
+    guarded::<M>(c, func, STATE_IO, |inst| {
         if state.is_null() {
-            return inst.error("fmi2GetFMUstate: FMUstate is NULL");
+            return inst.error(&format!("{func}: FMUstate is NULL"));
         }
         let snap = inst.snapshot();
-        // SAFETY: non-NULL pointer to the host's fmi2FMUstate; a non-NULL value is one we made.
+        // SAFETY: non-NULL pointer to the host's FMU state; a non-NULL value is one we made.
         unsafe {
             if (*state).is_null() {
-                *state = Box::into_raw(Box::new(snap)) as fmi2FMUstate;
+                *state = Box::into_raw(Box::new(snap)) as *mut c_void;
             } else {
                 *(*state as *mut Snapshot<M>) = snap;
             }
@@ -443,22 +449,26 @@ pub fn fmi2GetFMUstate<M: FmuModel>(c: fmi2Component, state: *mut fmi2FMUstate) 
     })
 }
 
-pub fn fmi2SetFMUstate<M: FmuModel>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
-    guarded::<M>(c, "fmi2SetFMUstate", STATE_IO, |inst| {
+pub(crate) fn set_fmu_state<M: FmuModel>(c: *mut c_void, func: &str, state: *mut c_void) -> c_int {
+    guarded::<M>(c, func, STATE_IO, |inst| {
         if state.is_null() {
-            return inst.error("fmi2SetFMUstate: FMUstate is NULL");
+            return inst.error(&format!("{func}: FMUstate is NULL"));
         }
-        // SAFETY: made by fmi2GetFMUstate or fmi2DeSerializeFMUstate.
+        // SAFETY: made by the get or deserialise function.
         let snap = unsafe { &*(state as *const Snapshot<M>) };
         inst.restore(snap);
         Status::Ok
     })
 }
 
-pub fn fmi2FreeFMUstate<M: FmuModel>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    guarded::<M>(c, "fmi2FreeFMUstate", STATE_IO, |inst| {
+pub(crate) fn free_fmu_state<M: FmuModel>(
+    c: *mut c_void,
+    func: &str,
+    state: *mut *mut c_void,
+) -> c_int {
+    guarded::<M>(c, func, STATE_IO, |inst| {
         if state.is_null() {
-            return inst.error("fmi2FreeFMUstate: FMUstate is NULL");
+            return inst.error(&format!("{func}: FMUstate is NULL"));
         }
         // SAFETY: a value we made (or NULL, which is allowed and means nothing to free).
         unsafe {
@@ -471,19 +481,101 @@ pub fn fmi2FreeFMUstate<M: FmuModel>(c: fmi2Component, state: *mut fmi2FMUstate)
     })
 }
 
+pub(crate) fn serialized_size<M: FmuModel>(
+    c: *mut c_void,
+    func: &str,
+    standard: Standard,
+    state: *mut c_void,
+    size: *mut usize,
+) -> c_int {
+    guarded::<M>(c, func, STATE_IO, |inst| {
+        if state.is_null() || size.is_null() {
+            return inst.error(&format!("{func}: FMUstate or size is NULL"));
+        }
+        // SAFETY: a snapshot we made; `size` is the host's writable size_t.
+        unsafe { *size = snapshot::serialize_as(standard, &*(state as *const Snapshot<M>)).len() };
+        Status::Ok
+    })
+}
+
+pub(crate) fn serialize_state<M: FmuModel>(
+    c: *mut c_void,
+    func: &str,
+    standard: Standard,
+    state: *mut c_void,
+    bytes: *mut u8,
+    size: usize,
+) -> c_int {
+    guarded::<M>(c, func, STATE_IO, |inst| {
+        if state.is_null() {
+            return inst.error(&format!("{func}: FMUstate is NULL"));
+        }
+        // SAFETY: a snapshot we made.
+        let data = snapshot::serialize_as(standard, unsafe { &*(state as *const Snapshot<M>) });
+        if size != data.len() {
+            return inst.error(&format!(
+                "{func}: size {size} but the state needs {} bytes",
+                data.len()
+            ));
+        }
+        let Some(out) = (unsafe { slice_mut(bytes, size) }) else {
+            return inst.error(&format!("{func}: serializedState is NULL"));
+        };
+        out.copy_from_slice(&data);
+        Status::Ok
+    })
+}
+
+pub(crate) fn deserialize_state<M: FmuModel>(
+    c: *mut c_void,
+    func: &str,
+    standard: Standard,
+    bytes: *const u8,
+    size: usize,
+    state: *mut *mut c_void,
+) -> c_int {
+    guarded::<M>(c, func, STATE_IO, |inst| {
+        let Some(data) = (unsafe { slice(bytes, size) }) else {
+            return inst.error(&format!("{func}: serializedState is NULL"));
+        };
+        if state.is_null() {
+            return inst.error(&format!("{func}: FMUstate is NULL"));
+        }
+        match snapshot::deserialize_as::<M>(standard, data) {
+            Ok(snap) => {
+                // SAFETY: the host's writable FMU state; a non-NULL value is one we made.
+                unsafe {
+                    if (*state).is_null() {
+                        *state = Box::into_raw(Box::new(snap)) as *mut c_void;
+                    } else {
+                        *(*state as *mut Snapshot<M>) = snap;
+                    }
+                }
+                Status::Ok
+            }
+            Err(e) => inst.error(&format!("{func}: {e}")),
+        }
+    })
+}
+
+pub fn fmi2GetFMUstate<M: FmuModel>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+    get_fmu_state::<M>(c, "fmi2GetFMUstate", state)
+}
+
+pub fn fmi2SetFMUstate<M: FmuModel>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
+    set_fmu_state::<M>(c, "fmi2SetFMUstate", state)
+}
+
+pub fn fmi2FreeFMUstate<M: FmuModel>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+    free_fmu_state::<M>(c, "fmi2FreeFMUstate", state)
+}
+
 pub fn fmi2SerializedFMUstateSize<M: FmuModel>(
     c: fmi2Component,
     state: fmi2FMUstate,
     size: *mut usize,
 ) -> fmi2Status {
-    guarded::<M>(c, "fmi2SerializedFMUstateSize", STATE_IO, |inst| {
-        if state.is_null() || size.is_null() {
-            return inst.error("fmi2SerializedFMUstateSize: FMUstate or size is NULL");
-        }
-        // SAFETY: a snapshot we made; `size` is the host's writable size_t.
-        unsafe { *size = snapshot::serialize(&*(state as *const Snapshot<M>)).len() };
-        Status::Ok
-    })
+    serialized_size::<M>(c, "fmi2SerializedFMUstateSize", Standard::Fmi2, state, size)
 }
 
 pub fn fmi2SerializeFMUstate<M: FmuModel>(
@@ -492,24 +584,14 @@ pub fn fmi2SerializeFMUstate<M: FmuModel>(
     bytes: *mut c_char,
     size: usize,
 ) -> fmi2Status {
-    guarded::<M>(c, "fmi2SerializeFMUstate", STATE_IO, |inst| {
-        if state.is_null() {
-            return inst.error("fmi2SerializeFMUstate: FMUstate is NULL");
-        }
-        // SAFETY: a snapshot we made.
-        let data = snapshot::serialize(unsafe { &*(state as *const Snapshot<M>) });
-        if size != data.len() {
-            return inst.error(&format!(
-                "fmi2SerializeFMUstate: size {size} but the state needs {} bytes",
-                data.len()
-            ));
-        }
-        let Some(out) = (unsafe { slice_mut(bytes as *mut u8, size) }) else {
-            return inst.error("fmi2SerializeFMUstate: serializedState is NULL");
-        };
-        out.copy_from_slice(&data);
-        Status::Ok
-    })
+    serialize_state::<M>(
+        c,
+        "fmi2SerializeFMUstate",
+        Standard::Fmi2,
+        state,
+        bytes as *mut u8,
+        size,
+    )
 }
 
 pub fn fmi2DeSerializeFMUstate<M: FmuModel>(
@@ -518,28 +600,14 @@ pub fn fmi2DeSerializeFMUstate<M: FmuModel>(
     size: usize,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    guarded::<M>(c, "fmi2DeSerializeFMUstate", STATE_IO, |inst| {
-        let Some(data) = (unsafe { slice(bytes as *const u8, size) }) else {
-            return inst.error("fmi2DeSerializeFMUstate: serializedState is NULL");
-        };
-        if state.is_null() {
-            return inst.error("fmi2DeSerializeFMUstate: FMUstate is NULL");
-        }
-        match snapshot::deserialize::<M>(data) {
-            Ok(snap) => {
-                // SAFETY: the host's writable fmi2FMUstate; a non-NULL value is one we made.
-                unsafe {
-                    if (*state).is_null() {
-                        *state = Box::into_raw(Box::new(snap)) as fmi2FMUstate;
-                    } else {
-                        *(*state as *mut Snapshot<M>) = snap;
-                    }
-                }
-                Status::Ok
-            }
-            Err(e) => inst.error(&format!("fmi2DeSerializeFMUstate: {e}")),
-        }
-    })
+    deserialize_state::<M>(
+        c,
+        "fmi2DeSerializeFMUstate",
+        Standard::Fmi2,
+        bytes as *const u8,
+        size,
+        state,
+    )
 }
 
 pub fn fmi2GetDirectionalDerivative<M: FmuModel>(
@@ -1050,6 +1118,10 @@ mod tests {
             static D: OnceLock<crate::description::Described> = OnceLock::new();
             D.get_or_init(|| crate::description::Described::new(Self::info(), Self::variables()))
         }
+        fn described3() -> &'static crate::description::Described {
+            static D: OnceLock<crate::description::Described> = OnceLock::new();
+            D.get_or_init(|| crate::description::Described::new3(Self::info(), Self::variables()))
+        }
         fn new() -> Self {
             Panicky {
                 values: vec![0.0],
@@ -1093,10 +1165,7 @@ mod tests {
 
     #[test]
     fn a_panic_inside_a_call_becomes_fmi2error_on_that_instance_only() {
-        let sink = LogSink {
-            logger: None,
-            env: std::ptr::null_mut(),
-        };
+        let sink = LogSink::fmi2(None, std::ptr::null_mut());
         let new = |name| {
             let mut i = Instance::<Panicky>::new(name, sink, false);
             i.state = State::StepComplete;

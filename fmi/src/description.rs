@@ -67,6 +67,21 @@ fn variability<B>(v: &Variable<B>) -> &'static str {
     }
 }
 
+/// `<UnitDefinitions>`, the same in both standards.
+fn unit_definitions(x: &mut String) {
+    *x += "  <UnitDefinitions>\n";
+    for (name, [kg, m, s, rad]) in UNITS {
+        let mut attrs = String::new();
+        for (a, e) in [("kg", kg), ("m", m), ("s", s), ("rad", rad)] {
+            if *e != 0 {
+                let _ = write!(attrs, r#" {a}="{e}""#);
+            }
+        }
+        let _ = writeln!(x, r#"    <Unit name="{name}"><BaseUnit{attrs}/></Unit>"#);
+    }
+    *x += "  </UnitDefinitions>\n";
+}
+
 /// `modelDescription.xml` of `info` and `vars` with `guid`.
 pub fn xml_with_guid<B>(info: &ModelInfo, vars: &Variables<B>, guid: &str) -> String {
     let id = info.identifier;
@@ -82,17 +97,7 @@ pub fn xml_with_guid<B>(info: &ModelInfo, vars: &Variables<B>, guid: &str) -> St
         x,
         r#"  <CoSimulation modelIdentifier="{id}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#
     );
-    x += "  <UnitDefinitions>\n";
-    for (name, [kg, m, s, rad]) in UNITS {
-        let mut attrs = String::new();
-        for (a, e) in [("kg", kg), ("m", m), ("s", s), ("rad", rad)] {
-            if *e != 0 {
-                let _ = write!(attrs, r#" {a}="{e}""#);
-            }
-        }
-        let _ = writeln!(x, r#"    <Unit name="{name}"><BaseUnit{attrs}/></Unit>"#);
-    }
-    x += "  </UnitDefinitions>\n";
+    unit_definitions(&mut x);
     if !vars.types.is_empty() {
         x += "  <TypeDefinitions>\n";
         for t in &vars.types {
@@ -202,6 +207,137 @@ pub fn xml_with_guid<B>(info: &ModelInfo, vars: &Variables<B>, guid: &str) -> St
     x
 }
 
+/// The FMI 3.0 `modelDescription.xml` of `info` and `vars` with the instantiation token
+/// `token`: the same variables under the same value references (scalars; enumerations are
+/// `<Enumeration>` variables, accessed as Int64), plus the independent variable `time` after
+/// them.
+pub fn xml3_with_token<B>(info: &ModelInfo, vars: &Variables<B>, token: &str) -> String {
+    let id = info.identifier;
+    let mut x = String::new();
+    let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        x,
+        r#"<fmiModelDescription fmiVersion="3.0" modelName="{id}" instantiationToken="{token}" description="{}" generationTool="{}" variableNamingConvention="structured">"#,
+        escape(info.description),
+        escape(info.generation_tool)
+    );
+    let _ = writeln!(
+        x,
+        r#"  <CoSimulation modelIdentifier="{id}" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>"#
+    );
+    unit_definitions(&mut x);
+    if !vars.types.is_empty() {
+        x += "  <TypeDefinitions>\n";
+        for t in &vars.types {
+            let _ = writeln!(x, r#"    <EnumerationType name="{}">"#, t.name);
+            for (value, (name, desc)) in t.items.iter().enumerate() {
+                let _ = writeln!(
+                    x,
+                    r#"      <Item name="{name}" value="{value}" description="{}"/>"#,
+                    escape(desc)
+                );
+            }
+            x += "    </EnumerationType>\n";
+        }
+        x += "  </TypeDefinitions>\n";
+    }
+    x += "  <LogCategories>\n";
+    for (name, desc) in LOG_CATEGORIES {
+        let _ = writeln!(
+            x,
+            r#"    <Category name="{name}" description="{}"/>"#,
+            escape(&desc.replace("fmi2", "fmi3"))
+        );
+    }
+    x += "  </LogCategories>\n";
+    let _ = writeln!(
+        x,
+        r#"  <DefaultExperiment startTime="0" stopTime="{}" stepSize="{}"/>"#,
+        info.stop_time, info.step_size
+    );
+    x += "  <ModelVariables>\n";
+    for (vr, v) in vars.list.iter().enumerate() {
+        let tag = match (v.kind, v.enumeration) {
+            (_, Some(_)) => "Enumeration",
+            (Kind::Real, None) => "Float64",
+            (Kind::Integer, None) => "Int32",
+        };
+        let mut attrs = format!(
+            r#" name="{}" valueReference="{vr}" causality="{}" variability="{}""#,
+            escape(&v.name),
+            causality(v),
+            variability(v)
+        );
+        if let Some(t) = v.enumeration {
+            let _ = write!(attrs, r#" declaredType="{}""#, vars.types[t].name);
+        }
+        if v.kind == Kind::Real && !v.unit.is_empty() {
+            let _ = write!(attrs, r#" unit="{}""#, v.unit);
+        }
+        if v.enumeration.is_none() {
+            for (a, end) in [("min", v.bound.min), ("max", v.bound.max)] {
+                if end.is_finite() {
+                    let end = if v.kind == Kind::Integer {
+                        format!("{}", end as i64)
+                    } else {
+                        fmt_num(end)
+                    };
+                    let _ = write!(attrs, r#" {a}="{end}""#);
+                }
+            }
+        }
+        match v.causality {
+            Causality::Output => attrs += r#" initial="calculated""#,
+            _ => {
+                let start = if v.kind == Kind::Integer {
+                    format!("{}", v.start as i64)
+                } else {
+                    fmt_num(v.start)
+                };
+                if v.causality == Causality::Parameter {
+                    attrs += r#" initial="exact""#;
+                }
+                let _ = write!(attrs, r#" start="{start}""#);
+            }
+        }
+        let _ = write!(attrs, r#" description="{}""#, escape(&v.description));
+        let _ = writeln!(x, "    <{tag}{attrs}/>");
+    }
+    let _ = writeln!(
+        x,
+        r#"    <Float64 name="time" valueReference="{}" causality="independent" variability="continuous" unit="s" description="Simulation time"/>"#,
+        vars.list.len()
+    );
+    x += "  </ModelVariables>\n  <ModelStructure>\n";
+    let inputs: Vec<String> = vars
+        .list
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Input)
+        .map(|(i, _)| i.to_string())
+        .collect();
+    let deps = if inputs.is_empty() {
+        String::new()
+    } else {
+        format!(r#" dependencies="{}""#, inputs.join(" "))
+    };
+    let outputs: Vec<usize> = vars
+        .list
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Output)
+        .map(|(i, _)| i)
+        .collect();
+    for i in &outputs {
+        let _ = writeln!(x, r#"    <Output valueReference="{i}"{deps}/>"#);
+    }
+    for i in &outputs {
+        let _ = writeln!(x, r#"    <InitialUnknown valueReference="{i}"{deps}/>"#);
+    }
+    x += "  </ModelStructure>\n</fmiModelDescription>\n";
+    x
+}
+
 /// A model's GUID and its `modelDescription.xml` with that GUID, computed together (an FMU
 /// crate keeps one in a static: once per process).
 pub struct Described {
@@ -215,11 +351,18 @@ impl Described {
         let xml = xml_with_guid(info, vars, &guid);
         Described { guid, xml }
     }
+
+    /// The FMI 3.0 description and its instantiation token (`guid`): the first 128 bits of
+    /// SHA-256 of the 3.0 description written without one, so it differs from the FMI 2 GUID.
+    pub fn new3<B>(info: &ModelInfo, vars: &Variables<B>) -> Self {
+        let h = Sha256::digest(xml3_with_token(info, vars, "").as_bytes());
+        let guid = braced(&h);
+        let xml = xml3_with_token(info, vars, &guid);
+        Described { guid, xml }
+    }
 }
 
-/// The GUID: the first 128 bits of SHA-256 of the description written without one.
-pub fn guid_of<B>(info: &ModelInfo, vars: &Variables<B>) -> String {
-    let h = Sha256::digest(xml_with_guid(info, vars, "").as_bytes());
+fn braced(h: &[u8]) -> String {
     let hex: String = h.iter().take(16).map(|b| format!("{b:02x}")).collect();
     format!(
         "{{{}-{}-{}-{}-{}}}",
@@ -229,6 +372,12 @@ pub fn guid_of<B>(info: &ModelInfo, vars: &Variables<B>) -> String {
         &hex[16..20],
         &hex[20..32]
     )
+}
+
+/// The GUID: the first 128 bits of SHA-256 of the description written without one.
+pub fn guid_of<B>(info: &ModelInfo, vars: &Variables<B>) -> String {
+    let h = Sha256::digest(xml_with_guid(info, vars, "").as_bytes());
+    braced(&h)
 }
 
 /// `documentation/index.html`: what the FMU is and every variable.

@@ -35,11 +35,48 @@ pub enum State {
 pub type Logger =
     unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, ...);
 
+/// `fmi3LogMessageCallback`.
+pub type Logger3 = unsafe extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char);
+
+/// Which standard an instance was made by: its log callback, the function names its messages
+/// give, its states' format.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Standard {
+    Fmi2,
+    Fmi3,
+}
+
 /// Where log lines go.
 #[derive(Clone, Copy, Debug)]
 pub struct LogSink {
+    /// The FMI 2 callback (`fmi2CallbackLogger`).
     pub logger: Option<Logger>,
+    /// The FMI 3 callback (`fmi3LogMessageCallback`).
+    pub logger3: Option<Logger3>,
     pub env: *mut c_void,
+    pub standard: Standard,
+}
+
+impl LogSink {
+    /// An FMI 2 instance's sink.
+    pub fn fmi2(logger: Option<Logger>, env: *mut c_void) -> Self {
+        LogSink {
+            logger,
+            logger3: None,
+            env,
+            standard: Standard::Fmi2,
+        }
+    }
+
+    /// An FMI 3 instance's sink.
+    pub fn fmi3(logger3: Option<Logger3>, env: *mut c_void) -> Self {
+        LogSink {
+            logger: None,
+            logger3,
+            env,
+            standard: Standard::Fmi3,
+        }
+    }
 }
 
 /// Marks a live instance (checked before each use, cleared on free).
@@ -249,10 +286,15 @@ impl<M: FmuModel> Instance<M> {
 
 /// Send one line to the logger, or to stderr when the host gave none.
 pub fn emit(sink: &LogSink, name: &CString, status: Status, category: &str, message: &str) {
-    match sink.logger {
-        Some(logger) => {
-            let cat = CString::new(category).unwrap_or_default();
-            let msg = CString::new(message.replace('\0', " ")).unwrap_or_default();
+    // the shared code names the FMI 2 functions; an FMI 3 instance's log names its own
+    let message = match sink.standard {
+        Standard::Fmi2 => std::borrow::Cow::Borrowed(message),
+        Standard::Fmi3 => std::borrow::Cow::Owned(message.replace("fmi2", "fmi3")),
+    };
+    let cat = CString::new(category).unwrap_or_default();
+    let msg = CString::new(message.replace('\0', " ")).unwrap_or_default();
+    match (sink.logger, sink.logger3) {
+        (Some(logger), _) => {
             // SAFETY: the host gave this logger for this instance; all strings are NUL-terminated
             // and outlive the call; "%s" makes the variadic call take exactly one char*.
             unsafe {
@@ -266,7 +308,11 @@ pub fn emit(sink: &LogSink, name: &CString, status: Status, category: &str, mess
                 )
             };
         }
-        None => eprintln!("[{}] {category}: {message}", name.to_string_lossy()),
+        (None, Some(logger3)) => {
+            // SAFETY: the host's fmi3LogMessageCallback; NUL-terminated strings that outlive it.
+            unsafe { logger3(sink.env, status as c_int, cat.as_ptr(), msg.as_ptr()) };
+        }
+        (None, None) => eprintln!("[{}] {category}: {message}", name.to_string_lossy()),
     }
 }
 

@@ -7,12 +7,14 @@
 //! - [`model`]: the [`model::FmuModel`] interface and the checks every variable gets.
 //! - [`instance`]: one instance: state machine, logging (safe Rust).
 //! - [`snapshot`]: the serialised FMU state format.
-//! - [`abi`]: the 34 C functions, each guarded, and the macro that exports them.
+//! - [`abi`]: the 34 FMI 2.0 C functions, each guarded, and the macro that exports them.
+//! - [`abi3`]: every FMI 3.0 C function on the same instances, and [`export_fmi3!`].
 //! - [`package`]: zipping a `.fmu`.
 //! - `host` (feature `host`, for tests and benchmarks): a minimal Rust host that loads a built
 //!   FMU library through its C ABI.
 
 pub mod abi;
+pub mod abi3;
 pub mod description;
 #[cfg(feature = "host")]
 pub mod host;

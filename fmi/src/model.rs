@@ -37,6 +37,17 @@ pub trait FmuModel: Clone + Sized + 'static {
     fn guid() -> &'static str {
         &Self::described().guid
     }
+    /// The FMI 3.0 description and its instantiation token (a `OnceLock` of
+    /// [`Described::new3`]).
+    fn described3() -> &'static Described;
+    /// The FMI 3.0 instantiation token.
+    fn token3() -> &'static str {
+        &Self::described3().guid
+    }
+    /// The FMI 3.0 `modelDescription.xml`.
+    fn model_description3() -> &'static str {
+        &Self::described3().xml
+    }
     /// `modelDescription.xml`.
     fn model_description() -> &'static str {
         &Self::described().xml

@@ -2,6 +2,7 @@
 //! documentation and any libraries a binary needs beside it into a `.fmu`; or add a platform's
 //! binary to an existing `.fmu` built elsewhere.
 
+use crate::instance::Standard;
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 use zip::write::SimpleFileOptions;
@@ -82,6 +83,33 @@ pub fn platform(target: &str) -> Result<(&'static str, &'static str), PackageErr
         })
 }
 
+/// The FMI 3.0 platform folder (`binaries/<arch>-<os>/`, FMI 3.0 2.5.1.1) and the library
+/// extension of a Rust target triple.
+pub fn platform3(target: &str) -> Result<(&'static str, &'static str), PackageError> {
+    let (folder2, ext) = platform(target)?;
+    let folder = match folder2 {
+        "linux64" => "x86_64-linux",
+        "aarch64-linux" => "aarch64-linux",
+        "win64" => "x86_64-windows",
+        "win32" => "x86-windows",
+        "darwin64" => "x86_64-darwin",
+        "aarch64-darwin" => "aarch64-darwin",
+        other => other,
+    };
+    Ok((folder, ext))
+}
+
+/// The platform folder and extension of `target` for a `.fmu` of `standard`.
+pub fn platform_for(
+    standard: Standard,
+    target: &str,
+) -> Result<(&'static str, &'static str), PackageError> {
+    match standard {
+        Standard::Fmi2 => platform(target),
+        Standard::Fmi3 => platform3(target),
+    }
+}
+
 /// A library for one platform: the target it was built for and the file.
 pub struct Binary<'a> {
     pub target: &'a str,
@@ -96,9 +124,12 @@ pub struct FmuFiles<'a> {
     pub binaries: &'a [Binary<'a>],
     pub model_description: &'a str,
     pub documentation_html: &'a str,
-    /// Further files for `binaries/linux64/`, by the name they get there (e.g. the MuJoCo
-    /// library the plant FMU loads through its `$ORIGIN` run path).
+    /// Further files for the Linux binary's folder (`binaries/linux64/`, FMI 3's
+    /// `binaries/x86_64-linux/`), by the name they get there (e.g. the MuJoCo library the plant
+    /// FMU loads through its `$ORIGIN` run path).
     pub extra_linux64: &'a [(&'a str, &'a Path)],
+    /// Which standard's `.fmu` (its platform folders).
+    pub standard: Standard,
 }
 
 fn read(p: &Path) -> Result<Vec<u8>, PackageError> {
@@ -108,12 +139,13 @@ fn read(p: &Path) -> Result<Vec<u8>, PackageError> {
 /// The entries for the binaries: `binaries/<platform>/<identifier>.<ext>`; an error for an
 /// unknown target or two libraries for one platform.
 fn binary_entries(
+    standard: Standard,
     identifier: &str,
     binaries: &[Binary],
 ) -> Result<Vec<(String, Vec<u8>)>, PackageError> {
     let mut out: Vec<(String, Vec<u8>)> = Vec::new();
     for b in binaries {
-        let (folder, ext) = platform(b.target)?;
+        let (folder, ext) = platform_for(standard, b.target)?;
         let name = format!("binaries/{folder}/{identifier}.{ext}");
         if out.iter().any(|(n, _)| *n == name) {
             return Err(PackageError::TwoLibraries { folder });
@@ -151,9 +183,10 @@ pub fn write_fmu(out: &Path, f: &FmuFiles) -> Result<(), PackageError> {
         "modelDescription.xml".into(),
         f.model_description.as_bytes().to_vec(),
     )];
-    entries.extend(binary_entries(f.identifier, f.binaries)?);
+    entries.extend(binary_entries(f.standard, f.identifier, f.binaries)?);
+    let linux = platform_for(f.standard, "x86_64-unknown-linux-gnu")?.0;
     for (name, path) in f.extra_linux64 {
-        entries.push((format!("binaries/linux64/{name}"), read(path)?));
+        entries.push((format!("binaries/{linux}/{name}"), read(path)?));
     }
     entries.push((
         "documentation/index.html".into(),
@@ -190,7 +223,12 @@ pub fn add_binaries(fmu: &Path, binaries: &[Binary]) -> Result<(), PackageError>
         ))
     })? + key.len();
     let identifier = xml[at..at + xml[at..].find('"').unwrap_or(0)].to_string();
-    for (name, data) in binary_entries(&identifier, binaries)? {
+    let standard = if xml.contains(r#"fmiVersion="3.0""#) {
+        Standard::Fmi3
+    } else {
+        Standard::Fmi2
+    };
+    for (name, data) in binary_entries(standard, &identifier, binaries)? {
         entries.retain(|(n, _)| *n != name);
         entries.push((name, data));
     }
@@ -215,6 +253,8 @@ pub struct PackageArgs {
     pub binaries: Vec<(String, String)>,
     /// Options a packager adds (e.g. `--mujoco LIB`), by name.
     pub extra: Vec<(String, String)>,
+    /// `--fmi3`: an FMI 3.0 `.fmu` (its description and platform folders).
+    pub fmi3: bool,
 }
 
 impl PackageArgs {
@@ -240,6 +280,7 @@ impl PackageArgs {
                     a.binaries.push((target, lib));
                 }
                 "--into" => a.into = Some(value("an existing .fmu")?),
+                "--fmi3" => a.fmi3 = true,
                 "--description-copy" => a.description_copy = Some(value("a path")?),
                 opt if opt.starts_with("--") && extra.contains(&&opt[2..]) => {
                     let v = value("a value")?;
@@ -306,6 +347,11 @@ pub fn package(
                     model_description,
                     documentation_html,
                     extra_linux64,
+                    standard: if a.fmi3 {
+                        Standard::Fmi3
+                    } else {
+                        Standard::Fmi2
+                    },
                 },
             )?;
             Ok(format!("wrote {out}"))

@@ -12,11 +12,28 @@
 //!              the controller's `save_state`, for the plant its physics state)
 //! ```
 
-use crate::instance::{Snapshot, State, Status};
+use crate::instance::{Snapshot, Standard, State, Status};
 use crate::model::FmuModel;
 use controller::state::StateReader;
 
 const MAGIC: &[u8; 8] = b"QSLSFMU\0";
+/// The FMI 3 FMUs' states: the same framing under their own magic and instantiation token.
+const MAGIC3: &[u8; 8] = b"QSLSFMI3";
+
+fn magic(standard: Standard) -> &'static [u8; 8] {
+    match standard {
+        Standard::Fmi2 => MAGIC,
+        Standard::Fmi3 => MAGIC3,
+    }
+}
+
+/// The model's identity in a state: its FMI 2 GUID or its FMI 3 instantiation token.
+fn identity<M: FmuModel>(standard: Standard) -> &'static str {
+    match standard {
+        Standard::Fmi2 => M::guid(),
+        Standard::Fmi3 => M::token3(),
+    }
+}
 /// 5: the model's clock moved into its own bytes (4 kept `t0`, `time` and the sample index
 /// here; 3 serialised the UDE law's filters field by field).
 const VERSION: u32 = 6;
@@ -44,12 +61,17 @@ fn state_from(c: u8) -> Option<State> {
     })
 }
 
-/// The bytes of a snapshot.
+/// The bytes of a snapshot (of an FMI 2 instance).
 pub fn serialize<M: FmuModel>(s: &Snapshot<M>) -> Vec<u8> {
+    serialize_as(Standard::Fmi2, s)
+}
+
+/// The bytes of a snapshot of an instance of `standard`.
+pub fn serialize_as<M: FmuModel>(standard: Standard, s: &Snapshot<M>) -> Vec<u8> {
     let mut b = Vec::new();
-    b.extend_from_slice(MAGIC);
+    b.extend_from_slice(magic(standard));
     b.extend_from_slice(&VERSION.to_le_bytes());
-    let g = M::guid();
+    let g = identity::<M>(standard);
     b.extend_from_slice(&(g.len() as u32).to_le_bytes());
     b.extend_from_slice(g.as_bytes());
     b.push(state_code(s.state));
@@ -66,11 +88,28 @@ pub fn serialize<M: FmuModel>(s: &Snapshot<M>) -> Vec<u8> {
     b
 }
 
-/// A snapshot from bytes, or why they are not one of ours.
+/// A snapshot from bytes, or why they are not one of ours (an FMI 2 instance's).
 pub fn deserialize<M: FmuModel>(bytes: &[u8]) -> Result<Snapshot<M>, String> {
+    deserialize_as(Standard::Fmi2, bytes)
+}
+
+/// A snapshot from bytes for an instance of `standard`, or why they are not one of its.
+pub fn deserialize_as<M: FmuModel>(
+    standard: Standard,
+    bytes: &[u8],
+) -> Result<Snapshot<M>, String> {
     let mut r = StateReader::raw(bytes);
-    if r.take(8)? != MAGIC {
-        return Err("not a qsls FMU state (bad magic)".into());
+    let m = r.take(8)?;
+    if m != magic(standard) {
+        return Err(match (standard, m == MAGIC, m == MAGIC3) {
+            (Standard::Fmi3, true, _) => {
+                "a state of the FMI 2.0 FMU: this FMI 3.0 FMU reads only its own states".into()
+            }
+            (Standard::Fmi2, _, true) => {
+                "a state of the FMI 3.0 FMU: this FMI 2.0 FMU reads only its own states".into()
+            }
+            _ => "not a qsls FMU state (bad magic)".into(),
+        });
     }
     let version = r.u32()?;
     if version != VERSION {
@@ -80,7 +119,7 @@ pub fn deserialize<M: FmuModel>(bytes: &[u8]) -> Result<Snapshot<M>, String> {
     }
     let n = r.u32()? as usize;
     let g = String::from_utf8_lossy(r.take(n)?).to_string();
-    if g != M::guid() {
+    if g != identity::<M>(standard) {
         return Err(format!("state was written by a different model (GUID {g})"));
     }
     let state = state_from(r.u8()?).ok_or("bad state code")?;

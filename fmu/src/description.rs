@@ -43,3 +43,9 @@ pub fn described() -> &'static Described {
     static DESCRIBED: OnceLock<Described> = OnceLock::new();
     DESCRIBED.get_or_init(|| Described::new(info(), &variables().table))
 }
+
+/// The FMI 3.0 description and instantiation token, computed once per process.
+pub fn described3() -> &'static Described {
+    static DESCRIBED3: OnceLock<Described> = OnceLock::new();
+    DESCRIBED3.get_or_init(|| Described::new3(info(), &variables().table))
+}

@@ -322,6 +322,9 @@ impl FmuModel for Model {
     fn described() -> &'static qsls_fmi::description::Described {
         crate::description::described()
     }
+    fn described3() -> &'static qsls_fmi::description::Described {
+        crate::description::described3()
+    }
     fn new() -> Self {
         Model::new()
     }

@@ -10,4 +10,6 @@ pub mod description;
 pub mod model;
 pub mod variables;
 
+// The FMI 2.0 functions; the FMI 3.0 library (`plant_fmu3/`) links this crate without them.
+#[cfg(feature = "fmi2")]
 qsls_fmi::export_fmi2!(crate::model::PlantModel);

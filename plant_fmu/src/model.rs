@@ -196,6 +196,9 @@ impl FmuModel for PlantModel {
     fn described() -> &'static qsls_fmi::description::Described {
         crate::description::described()
     }
+    fn described3() -> &'static qsls_fmi::description::Described {
+        crate::description::described3()
+    }
     fn new() -> Self {
         let vars = variables();
         let mut model = PlantModel {

@@ -97,3 +97,44 @@ def test_an_unknown_target_is_refused_with_a_clear_message(tmp_path):
     assert out.returncode == 2
     assert "unknown target 'riscv64gc-unknown-linux-gnu': no FMI platform folder for it" in out.stderr, out.stderr
     assert not (tmp_path / "x.fmu").exists()
+
+
+FMUS3 = {
+    "QslsUdeController": ROOT / "target" / "fmu" / "QslsUdeController-fmi3.fmu",
+    "QslsPlant": ROOT / "target" / "fmu" / "QslsPlant-fmi3.fmu",
+}
+
+
+@pytest.mark.parametrize("name", list(FMUS3))
+def test_the_fmi3_fmus_linux_library_has_the_same_glibc_2_17_floor(name, tmp_path):
+    with zipfile.ZipFile(FMUS3[name]) as z:
+        z.extractall(tmp_path)
+    so = tmp_path / f"binaries/x86_64-linux/{name}.so"
+    versions = glibc_versions(so)
+    assert versions[-1] <= (2, 17), f"{name}.so needs GLIBC_{'.'.join(map(str, versions[-1]))}"
+    allowed = BASE | ({"libmujoco.so.3.17.0"} if name == "QslsPlant" else set())
+    assert needed(so) <= allowed, sorted(needed(so) - allowed)
+    if name == "QslsPlant":
+        assert (tmp_path / "binaries/x86_64-linux/libmujoco.so.3.17.0").exists()
+
+
+def test_an_fmi3_fmu_takes_other_platforms_under_fmi3s_folder_names(tmp_path):
+    lib = tmp_path / "lib"
+    with zipfile.ZipFile(FMUS3["QslsUdeController"]) as z:
+        z.extractall(lib)
+    so = lib / "binaries/x86_64-linux/QslsUdeController.so"
+    two = tmp_path / "two-fmi3.fmu"
+    other = tmp_path / "stand-in.dylib"
+    other.write_bytes(b"not a real macOS library")
+    out = package(two, "--fmi3", "--add-binary", "x86_64-unknown-linux-gnu.2.17", so,
+                  "--add-binary", "aarch64-apple-darwin", other)
+    assert out.returncode == 0, out.stderr
+    dll = tmp_path / "stand-in.dll"
+    dll.write_bytes(b"not a real windows library")
+    out = package("--into", two, "--add-binary", "x86_64-pc-windows-msvc", dll)
+    assert out.returncode == 0, out.stderr
+    with zipfile.ZipFile(two) as z:
+        names = set(z.namelist())
+    assert {"binaries/x86_64-linux/QslsUdeController.so", "binaries/aarch64-darwin/QslsUdeController.dylib",
+            "binaries/x86_64-windows/QslsUdeController.dll"} <= names, sorted(names)
+    assert validate_fmu(str(two)) == []

@@ -17,11 +17,16 @@ use qsls_fmu::description::MODEL_IDENTIFIER;
 use qsls_fmu::model::Model;
 use std::process::ExitCode;
 
-const USAGE: &str = "usage: package-fmu OUT_FMU [--description-copy PATH] --add-binary TARGET LIB [...]\n       package-fmu --into EXISTING_FMU --add-binary TARGET LIB [...]";
+const USAGE: &str = "usage: package-fmu OUT_FMU [--fmi3] [--description-copy PATH] --add-binary TARGET LIB [...]\n       package-fmu --into EXISTING_FMU --add-binary TARGET LIB [...]";
 
 fn run(args: &[String]) -> Result<(), String> {
     let a = PackageArgs::parse(args, &[], USAGE)?;
-    let xml = Model::model_description();
+    // `--fmi3`: the FMI 3.0 FMU (its library is the `qsls-fmu3` crate's)
+    let xml = if a.fmi3 {
+        Model::model_description3()
+    } else {
+        Model::model_description()
+    };
     if let Some(copy) = &a.description_copy {
         std::fs::write(copy, xml).map_err(|e| format!("cannot write {copy}: {e}"))?;
     }

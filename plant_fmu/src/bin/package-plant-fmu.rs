@@ -15,7 +15,7 @@ use qsls_plant_fmu::model::PlantModel;
 use std::path::Path;
 use std::process::ExitCode;
 
-const USAGE: &str = "usage: package-plant-fmu OUT_FMU --mujoco LIBMUJOCO --add-binary TARGET LIB [...]\n       package-plant-fmu --into EXISTING_FMU --add-binary TARGET LIB [...]";
+const USAGE: &str = "usage: package-plant-fmu OUT_FMU [--fmi3] --mujoco LIBMUJOCO --add-binary TARGET LIB [...]\n       package-plant-fmu --into EXISTING_FMU --add-binary TARGET LIB [...]";
 
 fn run(args: &[String]) -> Result<(), String> {
     let a = PackageArgs::parse(args, &["mujoco"], USAGE)?;
@@ -24,7 +24,12 @@ fn run(args: &[String]) -> Result<(), String> {
         (_, m) => m.map(Path::new),
     };
     let extra: Vec<(&str, &Path)> = mujoco.map(|m| (MUJOCO_LIBRARY, m)).into_iter().collect();
-    let xml = PlantModel::model_description();
+    // `--fmi3`: the FMI 3.0 FMU (its library is the `qsls-plant-fmu3` crate's)
+    let xml = if a.fmi3 {
+        PlantModel::model_description3()
+    } else {
+        PlantModel::model_description()
+    };
     println!(
         "{}",
         package(
