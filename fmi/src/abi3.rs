@@ -256,14 +256,23 @@ impl Type3 {
     }
 }
 
-/// The index of `vr` for access as `t` (the FMI 2 checks, and Enumerations only as Int64).
-fn check_vr3<M: FmuModel>(vr: u32, t: Type3) -> Result<usize, String> {
+/// The table elements `vr` names for access as `t`: the first one and how many (an array's
+/// value reference is its first element's; `time` is after the table). The FMI 2 checks, and
+/// Enumerations only as Int64.
+fn elements3<M: FmuModel>(vr: u32, t: Type3) -> Result<(usize, usize), String> {
     let vars = M::variables();
-    if vr as usize == vars.list.len() && t == Type3::Float64 {
-        return Ok(vr as usize); // `time`
+    let n = vars.list.len();
+    if vr as usize == n && t == Type3::Float64 {
+        return Ok((n, 1)); // `time`
     }
     let i = check_vr(vars, vr, t.kind()).map_err(|e| e.to_string())?;
-    let v = &vars.list[i];
+    let Some((first, len)) = M::described3().by_vr3[i] else {
+        return Err(format!(
+            "unknown value reference {vr} ({} is an element of an array, whose value reference is its first element's)",
+            vars.list[i].name
+        ));
+    };
+    let v = &vars.list[first];
     match (t, v.enumeration.is_some()) {
         (Type3::Int32, true) => Err(format!(
             "value reference {vr} ({}) is an Enumeration: read and write it with fmi3GetInt64 / fmi3SetInt64",
@@ -273,10 +282,34 @@ fn check_vr3<M: FmuModel>(vr: u32, t: Type3) -> Result<usize, String> {
             "value reference {vr} ({}) is not an Enumeration, not Int64",
             v.name
         )),
-        _ => Ok(i),
+        _ => Ok((first, len)),
     }
 }
 
+/// The elements the value references name, in order, or why not; an error unless they have
+/// `n_values` values between them.
+fn expand3<M: FmuModel>(
+    func: &str,
+    vrs: &[u32],
+    t: Type3,
+    n_values: usize,
+) -> Result<Vec<(usize, usize)>, String> {
+    let spans = vrs
+        .iter()
+        .map(|&v| elements3::<M>(v, t))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| format!("{func}: {e}"))?;
+    let total: usize = spans.iter().map(|s| s.1).sum();
+    if total != n_values {
+        return Err(format!(
+            "{func}: nValues = {n_values}, but the {} variables asked have {total} values",
+            vrs.len()
+        ));
+    }
+    Ok(spans)
+}
+
+#[allow(clippy::too_many_arguments)]
 fn get3<M: FmuModel, T>(
     c: fmi3Instance,
     func: &str,
@@ -288,29 +321,34 @@ fn get3<M: FmuModel, T>(
     conv: fn(f64) -> T,
 ) -> fmi3Status {
     guarded::<M>(c, func, GETTABLE, |inst| {
-        if n_values != nvr {
-            return inst.error(&format!(
-                "{func}: nValues = {n_values} for {nvr} scalar variables (this FMU has no arrays)"
-            ));
-        }
-        let (Some(vrs), Some(out)) = (unsafe { slice(vr, nvr) }, unsafe { slice_mut(out, nvr) })
-        else {
+        let (Some(vrs), Some(out)) = (unsafe { slice(vr, nvr) }, unsafe {
+            slice_mut(out, n_values)
+        }) else {
             return inst.error(&format!(
                 "{func}: valueReferences or values is NULL with nValueReferences = {nvr}"
             ));
         };
+        let spans = match expand3::<M>(func, vrs, t, n_values) {
+            Ok(s) => s,
+            Err(e) => return inst.error(&e),
+        };
         let n = M::variables().list.len();
-        for (&v, o) in vrs.iter().zip(out.iter_mut()) {
-            match check_vr3::<M>(v, t) {
-                Ok(i) if i == n => *o = conv(inst.model.time()),
-                Ok(i) => *o = conv(inst.model.values()[i]),
-                Err(e) => return inst.error(&format!("{func}: {e}")),
+        let mut k = 0;
+        for (first, len) in spans {
+            for i in first..first + len {
+                out[k] = conv(if i == n {
+                    inst.model.time()
+                } else {
+                    inst.model.values()[i]
+                });
+                k += 1;
             }
         }
         Status::Ok
     })
 }
 
+#[allow(clippy::too_many_arguments)]
 fn set3<M: FmuModel, T: Copy>(
     c: fmi3Instance,
     func: &str,
@@ -322,29 +360,29 @@ fn set3<M: FmuModel, T: Copy>(
     conv: fn(T) -> f64,
 ) -> fmi3Status {
     guarded::<M>(c, func, SETTABLE, |inst| {
-        if n_values != nvr {
-            return inst.error(&format!(
-                "{func}: nValues = {n_values} for {nvr} scalar variables (this FMU has no arrays)"
-            ));
-        }
-        let (Some(vrs), Some(vals)) = (unsafe { slice(vr, nvr) }, unsafe { slice(values, nvr) })
-        else {
+        let (Some(vrs), Some(vals)) = (unsafe { slice(vr, nvr) }, unsafe {
+            slice(values, n_values)
+        }) else {
             return inst.error(&format!(
                 "{func}: valueReferences or values is NULL with nValueReferences = {nvr}"
             ));
         };
+        let spans = match expand3::<M>(func, vrs, t, n_values) {
+            Ok(s) => s,
+            Err(e) => return inst.error(&format!("{e}; nothing was set")),
+        };
         let n = M::variables().list.len();
-        for &v in vrs {
-            match check_vr3::<M>(v, t) {
-                Ok(i) if i == n => {
-                    return inst.error(&format!("{func}: time is the independent variable and cannot be set; nothing was set"));
-                }
-                Ok(_) => {}
-                Err(e) => return inst.error(&format!("{func}: {e}; nothing was set")),
-            }
+        if spans.iter().any(|s| s.0 == n) {
+            return inst.error(&format!(
+                "{func}: time is the independent variable and cannot be set; nothing was set"
+            ));
         }
+        let elements: Vec<u32> = spans
+            .iter()
+            .flat_map(|&(first, len)| (first..first + len).map(|i| i as u32))
+            .collect();
         let values: Vec<f64> = vals.iter().map(|&x| conv(x)).collect();
-        inst.set(func, t.kind(), vrs, &values)
+        inst.set(func, t.kind(), &elements, &values)
     })
 }
 

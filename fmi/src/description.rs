@@ -207,10 +207,79 @@ pub fn xml_with_guid<B>(info: &ModelInfo, vars: &Variables<B>, guid: &str) -> St
     x
 }
 
+/// One FMI 3.0 variable of a table: a scalar, or an array of the table's consecutive Float64
+/// elements `name[1]` .. `name[n]` (same causality, variability, unit and range), whose value
+/// reference is its first element's.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Var3 {
+    /// Its name: the elements' without `[i]`, or the scalar's.
+    pub name: String,
+    /// The table index of its first element, and how many it has (1 for a scalar).
+    pub first: usize,
+    pub len: usize,
+    /// Whether it is an array (`<Dimension>`), even of one element.
+    pub array: bool,
+}
+
+/// `name[i]` as (`name`, `i`).
+fn element(name: &str) -> Option<(&str, usize)> {
+    let open = name.rfind('[')?;
+    let i: usize = name.strip_suffix(']')?[open + 1..].parse().ok()?;
+    Some((&name[..open], i))
+}
+
+/// The table's variables as FMI 3.0 variables: runs `name[1]`, `name[2]`, ... of Float64
+/// elements alike in all but their value become arrays.
+pub fn layout3<B>(vars: &Variables<B>) -> Vec<Var3> {
+    let list = &vars.list;
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < list.len() {
+        let v = &list[i];
+        let mut len = 1;
+        if let (Some((base, 1)), Kind::Real, None) = (element(&v.name), v.kind, v.enumeration) {
+            while let Some(w) = list.get(i + len) {
+                let alike = element(&w.name) == Some((base, len + 1))
+                    && w.kind == Kind::Real
+                    && w.enumeration.is_none()
+                    && w.causality == v.causality
+                    && w.variability == v.variability
+                    && w.unit == v.unit
+                    && w.bound.min.to_bits() == v.bound.min.to_bits()
+                    && w.bound.max.to_bits() == v.bound.max.to_bits();
+                if !alike {
+                    break;
+                }
+                len += 1;
+            }
+            out.push(Var3 {
+                name: base.to_string(),
+                first: i,
+                len,
+                array: true,
+            });
+        } else {
+            out.push(Var3 {
+                name: v.name.clone(),
+                first: i,
+                len: 1,
+                array: false,
+            });
+        }
+        i += len;
+    }
+    out
+}
+
+/// An array's description: its first element's without the element's ", component 1".
+fn array_description(d: &str) -> &str {
+    d.strip_suffix(", component 1").unwrap_or(d)
+}
+
 /// The FMI 3.0 `modelDescription.xml` of `info` and `vars` with the instantiation token
-/// `token`: the same variables under the same value references (scalars; enumerations are
-/// `<Enumeration>` variables, accessed as Int64), plus the independent variable `time` after
-/// them.
+/// `token`: the same variables, vectors as arrays ([`layout3`]) under their first element's
+/// value reference, enumerations as `<Enumeration>` variables (accessed as Int64), plus the
+/// independent variable `time` after them.
 pub fn xml3_with_token<B>(info: &ModelInfo, vars: &Variables<B>, token: &str) -> String {
     let id = info.identifier;
     let mut x = String::new();
@@ -256,15 +325,23 @@ pub fn xml3_with_token<B>(info: &ModelInfo, vars: &Variables<B>, token: &str) ->
         info.stop_time, info.step_size
     );
     x += "  <ModelVariables>\n";
-    for (vr, v) in vars.list.iter().enumerate() {
+    let layout = layout3(vars);
+    for var in &layout {
+        let (vr, v) = (var.first, &vars.list[var.first]);
+        let elements = &vars.list[var.first..var.first + var.len];
         let tag = match (v.kind, v.enumeration) {
             (_, Some(_)) => "Enumeration",
             (Kind::Real, None) => "Float64",
             (Kind::Integer, None) => "Int32",
         };
+        let description = if var.array {
+            array_description(&v.description)
+        } else {
+            &v.description
+        };
         let mut attrs = format!(
             r#" name="{}" valueReference="{vr}" causality="{}" variability="{}""#,
-            escape(&v.name),
+            escape(&var.name),
             causality(v),
             variability(v)
         );
@@ -289,19 +366,32 @@ pub fn xml3_with_token<B>(info: &ModelInfo, vars: &Variables<B>, token: &str) ->
         match v.causality {
             Causality::Output => attrs += r#" initial="calculated""#,
             _ => {
-                let start = if v.kind == Kind::Integer {
-                    format!("{}", v.start as i64)
-                } else {
-                    fmt_num(v.start)
-                };
+                let start: Vec<String> = elements
+                    .iter()
+                    .map(|e| {
+                        if e.kind == Kind::Integer {
+                            format!("{}", e.start as i64)
+                        } else {
+                            fmt_num(e.start)
+                        }
+                    })
+                    .collect();
                 if v.causality == Causality::Parameter {
                     attrs += r#" initial="exact""#;
                 }
-                let _ = write!(attrs, r#" start="{start}""#);
+                let _ = write!(attrs, r#" start="{}""#, start.join(" "));
             }
         }
-        let _ = write!(attrs, r#" description="{}""#, escape(&v.description));
-        let _ = writeln!(x, "    <{tag}{attrs}/>");
+        let _ = write!(attrs, r#" description="{}""#, escape(description));
+        if var.array {
+            let _ = writeln!(
+                x,
+                "    <{tag}{attrs}>\n      <Dimension start=\"{}\"/>\n    </{tag}>",
+                var.len
+            );
+        } else {
+            let _ = writeln!(x, "    <{tag}{attrs}/>");
+        }
     }
     let _ = writeln!(
         x,
@@ -309,24 +399,21 @@ pub fn xml3_with_token<B>(info: &ModelInfo, vars: &Variables<B>, token: &str) ->
         vars.list.len()
     );
     x += "  </ModelVariables>\n  <ModelStructure>\n";
-    let inputs: Vec<String> = vars
-        .list
+    let is = |var: &Var3, c: Causality| vars.list[var.first].causality == c;
+    let inputs: Vec<String> = layout
         .iter()
-        .enumerate()
-        .filter(|(_, v)| v.causality == Causality::Input)
-        .map(|(i, _)| i.to_string())
+        .filter(|v| is(v, Causality::Input))
+        .map(|v| v.first.to_string())
         .collect();
     let deps = if inputs.is_empty() {
         String::new()
     } else {
         format!(r#" dependencies="{}""#, inputs.join(" "))
     };
-    let outputs: Vec<usize> = vars
-        .list
+    let outputs: Vec<usize> = layout
         .iter()
-        .enumerate()
-        .filter(|(_, v)| v.causality == Causality::Output)
-        .map(|(i, _)| i)
+        .filter(|v| is(v, Causality::Output))
+        .map(|v| v.first)
         .collect();
     for i in &outputs {
         let _ = writeln!(x, r#"    <Output valueReference="{i}"{deps}/>"#);
@@ -343,13 +430,20 @@ pub fn xml3_with_token<B>(info: &ModelInfo, vars: &Variables<B>, token: &str) ->
 pub struct Described {
     pub guid: String,
     pub xml: String,
+    /// FMI 3.0 only: by value reference, the first element and length of the variable it names
+    /// (None for an array's later elements, which have no value reference of their own).
+    pub by_vr3: Vec<Option<(usize, usize)>>,
 }
 
 impl Described {
     pub fn new<B>(info: &ModelInfo, vars: &Variables<B>) -> Self {
         let guid = guid_of(info, vars);
         let xml = xml_with_guid(info, vars, &guid);
-        Described { guid, xml }
+        Described {
+            guid,
+            xml,
+            by_vr3: Vec::new(),
+        }
     }
 
     /// The FMI 3.0 description and its instantiation token (`guid`): the first 128 bits of
@@ -358,7 +452,11 @@ impl Described {
         let h = Sha256::digest(xml3_with_token(info, vars, "").as_bytes());
         let guid = braced(&h);
         let xml = xml3_with_token(info, vars, &guid);
-        Described { guid, xml }
+        let mut by_vr3 = vec![None; vars.list.len()];
+        for v in layout3(vars) {
+            by_vr3[v.first] = Some((v.first, v.len));
+        }
+        Described { guid, xml, by_vr3 }
     }
 }
 

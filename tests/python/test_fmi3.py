@@ -59,6 +59,13 @@ class Slave:
         self.standard = standard
         md = read_model_description(str(path))
         self.var = {v.name: v for v in md.modelVariables}
+        # FMI 3: the vectors are arrays; an element `name[i]` is (its array, i - 1)
+        self.element = {}
+        for v in md.modelVariables:
+            if v.dimensions:
+                n = int(v.dimensions[0].start)
+                for i in range(n):
+                    self.element[f"{v.name}[{i + 1}]"] = (v, i, n)
         d = extract(str(path), str(tmp / f"{name}-{standard}"))
         ident = md.coSimulation.modelIdentifier
         if standard == 2:
@@ -77,6 +84,20 @@ class Slave:
             self.fmu.enterInitializationMode(startTime=0.0)
 
     def set(self, names, values):
+        if self.standard == 3:
+            # an array is written whole: its current value with these elements replaced
+            arrays, rest = {}, []
+            for n, x in zip(names, values):
+                if n in self.element:
+                    v, i, size = self.element[n]
+                    if v.name not in arrays:
+                        arrays[v.name] = (v, list(self.fmu.getFloat64([v.valueReference], size)))
+                    arrays[v.name][1][i] = x
+                else:
+                    rest.append((n, x))
+            for v, xs in arrays.values():
+                self.fmu.setFloat64([v.valueReference], xs)
+            names, values = [n for n, _ in rest], [x for _, x in rest]
         by_type = {}
         for n, x in zip(names, values):
             by_type.setdefault(self.var[n].type, []).append((self.var[n].valueReference, x))
@@ -92,8 +113,16 @@ class Slave:
                 self.fmu.setInt32(vrs, [int(x) for x in xs])
 
     def get(self, names):
-        vrs = [self.var[n].valueReference for n in names]
-        return (self.fmu.getReal if self.standard == 2 else self.fmu.getFloat64)(vrs)
+        if self.standard == 2:
+            return self.fmu.getReal([self.var[n].valueReference for n in names])
+        out = []
+        for n in names:
+            if n in self.element:
+                v, i, size = self.element[n]
+                out.append(self.fmu.getFloat64([v.valueReference], size)[i])
+            else:
+                out.append(self.fmu.getFloat64([self.var[n].valueReference])[0])
+        return out
 
     def step(self, t, h):
         return self.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
@@ -268,3 +297,61 @@ def test_fmi3_controller_bad_input_is_fmi3error_with_the_fmi2_log_line(fmus, tmp
         s.fmu.reset()  # every case can be recovered from
         s.fmu.freeInstance()
     assert lines[3] == fmi3_line(lines[2]), lines
+
+
+def test_fmi3_do_step_reports_its_flags_and_debug_logging_knows_its_categories(fmus, tmp_path):
+    from fmpy.fmi3 import fmi3Boolean, fmi3Float64
+    s = Slave(CONTROLLER[3], 3, "flags", tmp_path)
+    s.set(["quad.position[3]", "load.position[3]"], [-1.6, -1.0])
+    s.fmu.exitInitializationMode()
+
+    def raw_step(t, h):
+        # the library's fmi3DoStep itself, so that a Discard's outputs can be read
+        flags = [fmi3Boolean(True), fmi3Boolean(True), fmi3Boolean(True)]
+        last = fmi3Float64(-1.0)
+        status = s.fmu.dll.fmi3DoStep(s.fmu.component, ctypes.c_double(t), ctypes.c_double(h), fmi3Boolean(True),
+                                      *[ctypes.byref(f) for f in flags], ctypes.byref(last))
+        return status, [f.value for f in flags], last.value
+
+    status, (event, terminate, early), last = raw_step(0.0, H)
+    assert (status, event, terminate, early) == (0, False, False, False) and last == pytest.approx(H)
+    # a law that cannot be evaluated: Discard, the simulation to end, the time it reached
+    s.set([f"quad.attitude[{i}]" for i in (1, 2, 3, 4)], [0.0] * 4)
+    status, (event, terminate, early), last = raw_step(H, H)
+    assert (status, event, terminate, early) == (2, False, True, False) and last == pytest.approx(H)
+    assert any("not a rotation" in line for line in s.lines), s.lines
+    s.fmu.terminate()
+    # an unknown log category is refused by name; the known ones are taken
+    with pytest.raises(FMICallException):
+        s.fmu.setDebugLogging(True, ["logNoSuchThing"])
+    assert any("unknown log category 'logNoSuchThing'" in line for line in s.lines), s.lines
+    s.fmu.reset()
+    s.fmu.setDebugLogging(True, ["logEvents", "logStatusError"])
+    s.fmu.freeInstance()
+
+
+@pytest.mark.parametrize("which", ["controller", "plant"])
+def test_fmi3_vectors_are_arrays_over_the_fmi2_scalars(fmus, which, tmp_path):
+    md2 = read_model_description(str((CONTROLLER if which == "controller" else PLANT)[2]))
+    md3 = read_model_description(str((CONTROLLER if which == "controller" else PLANT)[3]))
+    size = {v.name: (int(v.dimensions[0].start) if v.dimensions else 1) for v in md3.modelVariables
+            if v.causality != "independent"}
+    # every FMI 2 scalar is one value of FMI 3, the vectors' elements in their arrays, in order
+    names2 = [v.name for v in md2.modelVariables]
+    names3 = [f"{n}[{i + 1}]" if size[n] > 1 or any(x == f"{n}[1]" for x in names2) else n
+              for n in size for i in range(size[n])]
+    assert names3 == names2
+    arrays = {n: k for n, k in size.items() if k > 1 or f"{n}[1]" in names2}
+    assert len(arrays) >= (14 if which == "controller" else 4), arrays
+    if which == "controller":
+        assert arrays["load.position"] == 3 and arrays["quad.attitude"] == 4
+    s = Slave((CONTROLLER if which == "controller" else PLANT)[3], 3, "arrays", tmp_path)
+    array = next(v for v in md3.modelVariables if v.dimensions)
+    # an array is read whole under its first element's value reference; a later element's is none
+    assert len(s.fmu.getFloat64([array.valueReference], int(array.dimensions[0].start))) == int(array.dimensions[0].start)
+    with pytest.raises(FMICallException):
+        s.fmu.getFloat64([array.valueReference + 1], 1)
+    assert any("is an element of an array" in line for line in s.lines), s.lines
+    with pytest.raises(FMICallException):
+        s.fmu.getFloat64([array.valueReference], 1)
+    assert any("nValues = 1, but the 1 variables asked have" in line for line in s.lines), s.lines
