@@ -47,6 +47,20 @@ impl StateWriter {
             self.f64(*x);
         }
     }
+    /// An optional part stamped with its time: a presence flag, then `t` and the numbers.
+    pub fn timed<X: AsRef<[f64]>>(&mut self, part: Option<(f64, X)>) {
+        match part {
+            None => self.u8(0),
+            Some((t, x)) => {
+                self.u8(1);
+                self.f64(t);
+                for &v in x.as_ref() {
+                    self.f64(v);
+                }
+            }
+        }
+    }
+
     pub fn finish(self) -> Vec<u8> {
         self.bytes
     }
@@ -94,6 +108,19 @@ impl<'a> StateReader<'a> {
         self.at = end;
         Ok(s)
     }
+    /// What [`StateWriter::timed`] wrote for a part of `N` numbers (`what` names it in errors).
+    pub fn timed<const N: usize>(&mut self, what: &str) -> Result<Option<(f64, [f64; N])>, String> {
+        if !self.flag(what)? {
+            return Ok(None);
+        }
+        let t = self.f64()?;
+        let mut x = [0.0; N];
+        for v in x.iter_mut() {
+            *v = self.f64()?;
+        }
+        Ok(Some((t, x)))
+    }
+
     pub fn u8(&mut self) -> Result<u8, String> {
         Ok(self.take(1)?[0])
     }

@@ -82,6 +82,37 @@ fn unit_definitions(x: &mut String) {
     *x += "  </UnitDefinitions>\n";
 }
 
+/// `<LogCategories>`, their descriptions naming the statuses of `prefix` (`fmi2`, `fmi3`).
+fn log_categories(x: &mut String, prefix: &str) {
+    *x += "  <LogCategories>\n";
+    for (name, desc) in LOG_CATEGORIES {
+        let _ = writeln!(
+            x,
+            r#"    <Category name="{name}" description="{}"/>"#,
+            escape(&desc.replace("fmi2", prefix))
+        );
+    }
+    *x += "  </LogCategories>\n";
+}
+
+/// A variable's `min` and `max` (the finite ends of its bound; an enumeration's range is its
+/// items), the same in both standards.
+fn range_attrs<B>(attrs: &mut String, v: &Variable<B>) {
+    if v.enumeration.is_some() {
+        return;
+    }
+    for (a, end) in [("min", v.bound.min), ("max", v.bound.max)] {
+        if end.is_finite() {
+            let end = if v.kind == Kind::Integer {
+                format!("{}", end as i64)
+            } else {
+                fmt_num(end)
+            };
+            let _ = write!(attrs, r#" {a}="{end}""#);
+        }
+    }
+}
+
 /// `modelDescription.xml` of `info` and `vars` with `guid`.
 pub fn xml_with_guid<B>(info: &ModelInfo, vars: &Variables<B>, guid: &str) -> String {
     let id = info.identifier;
@@ -114,15 +145,7 @@ pub fn xml_with_guid<B>(info: &ModelInfo, vars: &Variables<B>, guid: &str) -> St
         }
         x += "  </TypeDefinitions>\n";
     }
-    x += "  <LogCategories>\n";
-    for (name, desc) in LOG_CATEGORIES {
-        let _ = writeln!(
-            x,
-            r#"    <Category name="{name}" description="{}"/>"#,
-            escape(desc)
-        );
-    }
-    x += "  </LogCategories>\n";
+    log_categories(&mut x, "fmi2");
 
     let _ = writeln!(
         x,
@@ -160,19 +183,7 @@ pub fn xml_with_guid<B>(info: &ModelInfo, vars: &Variables<B>, guid: &str) -> St
             };
             let _ = write!(attrs, r#" start="{start}""#);
         }
-        // an enumeration's range is its items; a Real's or Integer's the finite ends of its bound
-        if v.enumeration.is_none() {
-            for (a, end) in [("min", v.bound.min), ("max", v.bound.max)] {
-                if end.is_finite() {
-                    let end = if v.kind == Kind::Integer {
-                        format!("{}", end as i64)
-                    } else {
-                        fmt_num(end)
-                    };
-                    let _ = write!(attrs, r#" {a}="{end}""#);
-                }
-            }
-        }
+        range_attrs(&mut attrs, v);
         let tag = match (v.kind, v.enumeration) {
             (_, Some(_)) => "Enumeration",
             (Kind::Real, None) => "Real",
@@ -310,15 +321,7 @@ pub fn xml3_with_token<B>(info: &ModelInfo, vars: &Variables<B>, token: &str) ->
         }
         x += "  </TypeDefinitions>\n";
     }
-    x += "  <LogCategories>\n";
-    for (name, desc) in LOG_CATEGORIES {
-        let _ = writeln!(
-            x,
-            r#"    <Category name="{name}" description="{}"/>"#,
-            escape(&desc.replace("fmi2", "fmi3"))
-        );
-    }
-    x += "  </LogCategories>\n";
+    log_categories(&mut x, "fmi3");
     let _ = writeln!(
         x,
         r#"  <DefaultExperiment startTime="0" stopTime="{}" stepSize="{}"/>"#,
@@ -351,18 +354,7 @@ pub fn xml3_with_token<B>(info: &ModelInfo, vars: &Variables<B>, token: &str) ->
         if v.kind == Kind::Real && !v.unit.is_empty() {
             let _ = write!(attrs, r#" unit="{}""#, v.unit);
         }
-        if v.enumeration.is_none() {
-            for (a, end) in [("min", v.bound.min), ("max", v.bound.max)] {
-                if end.is_finite() {
-                    let end = if v.kind == Kind::Integer {
-                        format!("{}", end as i64)
-                    } else {
-                        fmt_num(end)
-                    };
-                    let _ = write!(attrs, r#" {a}="{end}""#);
-                }
-            }
-        }
+        range_attrs(&mut attrs, v);
         match v.causality {
             Causality::Output => attrs += r#" initial="calculated""#,
             _ => {

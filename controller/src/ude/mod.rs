@@ -947,36 +947,13 @@ impl Controller for UdeController {
                 }
             }
         }
-        match &self.load_mass {
-            None => w.u8(0),
-            Some(e) => {
-                w.u8(1);
-                w.f64(e.t);
-                for v in e.to_vector() {
-                    w.f64(v);
-                }
-            }
-        }
-        match &self.predictor {
-            None => w.u8(0),
-            Some(p) => {
-                w.u8(1);
-                w.f64(p.t);
-                for v in p.to_vector() {
-                    w.f64(v);
-                }
-            }
-        }
-        match &self.velocity_observer {
-            None => w.u8(0),
-            Some(e) => {
-                w.u8(1);
-                w.f64(e.t);
-                for v in e.to_vector() {
-                    w.f64(v);
-                }
-            }
-        }
+        w.timed(self.load_mass.as_ref().map(|e| (e.t, e.to_vector())));
+        w.timed(self.predictor.as_ref().map(|p| (p.t, p.to_vector())));
+        w.timed(
+            self.velocity_observer
+                .as_ref()
+                .map(|e| (e.t, e.to_vector())),
+        );
         w.finish()
     }
 
@@ -1012,47 +989,26 @@ impl Controller for UdeController {
         } else {
             None
         };
-        let load_mass = if r.flag("load-mass estimate")? {
-            let t = r.f64()?;
-            let mut x = [0.0; LoadMassEstimate::LEN];
-            for v in x.iter_mut() {
-                *v = r.f64()?;
+        let load_mass = r
+            .timed::<{ LoadMassEstimate::LEN }>("load-mass estimate")?
+            .map(|(t, x)| LoadMassEstimate::from_vector(t, &x));
+        let o = &self.params.options;
+        let predictor = match r.timed::<{ AttitudePredictor::LEN }>("attitude predictor")? {
+            None => None,
+            Some((t, x)) => {
+                let k = o
+                    .predictor_gains()
+                    .ok_or("the state has an attitude predictor, this law has none")?;
+                let tau_a = o.actuator_lag_s.unwrap_or(0.0);
+                Some(AttitudePredictor::from_vector(t, &x, &k, tau_a))
             }
-            Some(LoadMassEstimate::from_vector(t, &x))
-        } else {
-            None
         };
-        let predictor = if r.flag("attitude predictor")? {
-            let t = r.f64()?;
-            let mut x = [0.0; AttitudePredictor::LEN];
-            for v in x.iter_mut() {
-                *v = r.f64()?;
-            }
-            let o = &self.params.options;
-            let k = o
-                .predictor_gains()
-                .ok_or("the state has an attitude predictor, this law has none")?;
-            Some(AttitudePredictor::from_vector(
-                t,
-                &x,
-                &k,
-                o.actuator_lag_s.unwrap_or(0.0),
-            ))
-        } else {
-            None
-        };
-        let velocity_observer = if r.flag("velocity observer")? {
-            let t = r.f64()?;
-            let mut x = [0.0; VelocityObserver::LEN];
-            for v in x.iter_mut() {
-                *v = r.f64()?;
-            }
-            if self.params.options.observer_cutoff_hz().is_none() {
+        let velocity_observer = match r.timed::<{ VelocityObserver::LEN }>("velocity observer")? {
+            None => None,
+            Some(_) if o.observer_cutoff_hz().is_none() => {
                 return Err("the state has a velocity observer, this law has none".into());
             }
-            Some(VelocityObserver::from_vector(t, &x))
-        } else {
-            None
+            Some((t, x)) => Some(VelocityObserver::from_vector(t, &x)),
         };
         r.finish()?;
         (self.filters, self.numerical) = (filters, numerical);
