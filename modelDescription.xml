@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QslsUdeController" guid="{8eb0154e-9b08-f656-8193-449f300d132c}" description="UDE-based robust controller for a quadrotor with a cable-slung load: measured load and quadrotor states in, thrust and body-rate command out" generationTool="qsls-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="QslsUdeController" guid="{2e1a31ef-285f-18e9-3df4-3232d7bffb3b}" description="UDE-based robust controller for a quadrotor with a cable-slung load: measured load and quadrotor states in, thrust and body-rate command out" generationTool="qsls-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="QslsUdeController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -65,8 +65,9 @@
     </SimpleType>
     <SimpleType name="LoadMassSource">
       <Enumeration>
-        <Item name="estimated" value="0" description="estimated online from the measured motion and the delivered thrust, from the told model.m_l"/>
+        <Item name="estimated" value="0" description="estimated online from the measured motion and the delivered thrust, from the told model.m_l, each change handed over to the load UDEs"/>
         <Item name="told" value="1" description="the told model.m_l throughout"/>
+        <Item name="estimated-no-handover" value="2" description="estimated online, without handing its changes over to the load UDEs"/>
       </Enumeration>
     </SimpleType>
     <SimpleType name="AttitudePrediction">
@@ -77,8 +78,9 @@
     </SimpleType>
     <SimpleType name="VelocityEstimate">
       <Enumeration>
-        <Item name="observer" value="0" description="the declared velocity filter run on the measured positions with the law's estimated accelerations (no filter lag)"/>
+        <Item name="observer" value="0" description="the declared velocity filter run on the measured positions with the law's estimated accelerations (no filter lag); its jumps (strikes) kept out of the UDEs"/>
         <Item name="measured" value="1" description="the measured velocities"/>
+        <Item name="observer-jumps-in-udes" value="2" description="the observer, its jumps fed to the UDEs as a disturbance"/>
       </Enumeration>
     </SimpleType>
     <SimpleType name="CableFeedforward">
@@ -398,13 +400,13 @@
     <!-- index 97 --><ScalarVariable name="options.cable_length" valueReference="96" causality="parameter" variability="fixed" initial="exact" description="Which cable length the ude law uses: 0 measured, 1 told">
       <Enumeration declaredType="CableLengthSource" start="0"/>
     </ScalarVariable>
-    <!-- index 98 --><ScalarVariable name="options.load_mass" valueReference="97" causality="parameter" variability="fixed" initial="exact" description="Which load mass the ude law uses: 0 estimated, 1 told">
+    <!-- index 98 --><ScalarVariable name="options.load_mass" valueReference="97" causality="parameter" variability="fixed" initial="exact" description="Which load mass the ude law uses: 0 estimated, 1 told, 2 estimated-no-handover">
       <Enumeration declaredType="LoadMassSource" start="0"/>
     </ScalarVariable>
     <!-- index 99 --><ScalarVariable name="options.attitude_prediction" valueReference="98" causality="parameter" variability="fixed" initial="exact" description="Which attitude the ude law sees: the measured one, or the one its held body-rate commands will reach through the declared rate loop and motors: 0 rate-loop, 1 off">
       <Enumeration declaredType="AttitudePrediction" start="0"/>
     </ScalarVariable>
-    <!-- index 100 --><ScalarVariable name="options.velocity_estimate" valueReference="99" causality="parameter" variability="fixed" initial="exact" description="Which velocities the ude law uses under a declared velocity filter (options.velocity_cutoff_hz): the measured ones, or its own observer's, without the filter's lag: 0 observer, 1 measured">
+    <!-- index 100 --><ScalarVariable name="options.velocity_estimate" valueReference="99" causality="parameter" variability="fixed" initial="exact" description="Which velocities the ude law uses under a declared velocity filter (options.velocity_cutoff_hz): the measured ones, or its own observer's, without the filter's lag: 0 observer, 1 measured, 2 observer-jumps-in-udes">
       <Enumeration declaredType="VelocityEstimate" start="0"/>
     </ScalarVariable>
     <!-- index 101 --><ScalarVariable name="options.cable_feedforward" valueReference="100" causality="parameter" variability="fixed" initial="exact" description="Coefficient of n_d in W: 0 unit, 1 k-n">

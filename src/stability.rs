@@ -30,6 +30,7 @@
 
 use crate::plant::ExternalForces;
 use crate::plant::Plant;
+use crate::plant::config::PlantKind;
 use crate::plant::rigid::RigidPlant;
 use crate::scenario::Scenario;
 use crate::sensing::Sensor;
@@ -97,7 +98,7 @@ impl ClosedLoopMap {
         sensing.position_noise_m = 0.0;
         sensing.attitude_noise_rad = 0.0;
         let p_d = s.trajectory.build().sample(0.0).p[0];
-        let mut params = s.law_spec().ude_params();
+        let mut params = on_rigid_plant(s).law_spec().ude_params();
         // About a hover the reference's acceleration is constant, so the load-mass estimate's
         // instrument is zero and the estimate holds: the law flies with `m̂_L` as if told it,
         // and its filters feed nothing back. Linearised as told (its held value would only add
@@ -475,6 +476,9 @@ pub const MARGIN_SEARCH: f64 = 50.0;
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct StabilityReport {
     pub scenario: String,
+    /// The plant the scenario flies (`analytic`, `mujoco`, `rigid`); the one linearised is
+    /// the rigid-body plant, with the law declared its motors and rate loop.
+    pub scenario_plant: String,
     pub control_period_s: f64,
     pub motor_time_constant_s: f64,
     pub state_len: usize,
@@ -487,6 +491,18 @@ pub struct StabilityReport {
     /// The state components that the dominant mode moves most, with their relative magnitude.
     pub mode: Vec<(String, f64)>,
     pub margins: Vec<GainMargin>,
+}
+
+/// `s` as `--plant rigid` flies it: the plant linearised is always the rigid one, so the law is
+/// declared its motors and rate loop (`Scenario::law_spec`) even where the scenario flies the
+/// analytic plant, which has neither (declared 0 there, the law would not know the lag the
+/// linearised plant has).
+fn on_rigid_plant(s: &Scenario) -> Scenario {
+    let mut r = s.clone();
+    if r.plant.kind == PlantKind::Analytic {
+        r.plant.kind = PlantKind::Rigid;
+    }
+    r
 }
 
 /// The largest eigenvalue magnitude of `s`'s linearised loop.
@@ -572,6 +588,7 @@ pub fn analyse(s: &Scenario) -> Result<StabilityReport, String> {
     }
     Ok(StabilityReport {
         scenario: s.name.clone(),
+        scenario_plant: s.plant.kind.name().into(),
         control_period_s: s.control_period_s,
         motor_time_constant_s: s.plant.airframe.motor_time_constant,
         state_len: map.len(),
@@ -597,6 +614,9 @@ impl StabilityReport {
             "{}: the sampled closed loop about its hover, linearised on the rigid-body plant\n",
             self.scenario
         );
+        if self.scenario_plant == "analytic" {
+            o += "  (the scenario flies the analytic plant, which has no rate loop or motors: the law is declared the rigid plant's, as --plant rigid flies it)\n";
+        }
         o += &format!(
             "  control period {} s, motor time constant {} s, {} state numbers, fixed-point residual {:.1e}\n",
             self.control_period_s,

@@ -141,3 +141,46 @@ fn the_disturbance_aware_model_tolerates_a_load_five_times_heavier_than_believed
         );
     }
 }
+
+/// The load UDE's estimate along each strike of `exp-strikes`, integrated over the half second
+/// from the strike [m/s], and the run's mean load error [m].
+fn strike_areas(sets: &[&str]) -> (Vec<f64>, f64) {
+    let out = run("exp-strikes", sets);
+    assert!(!out.summary.diverged);
+    let strikes = [(5.0, [1.0, 0.0]), (13.0, [0.0, -1.0])];
+    let areas = strikes
+        .iter()
+        .map(|&(ts, [dx, dy])| {
+            out.samples
+                .windows(2)
+                .filter(|w| w[0].t >= ts - 1e-9 && w[0].t < ts + 0.5)
+                .map(|w| {
+                    let d = w[0].diagnostics.law.ude().unwrap().delta_l_hat;
+                    (d.x * dx + d.y * dy) * (w[1].t - w[0].t)
+                })
+                .sum()
+        })
+        .collect();
+    (areas, out.summary.mean_load_error_m)
+}
+
+#[test]
+fn a_strike_is_a_jump_of_the_state_and_stays_out_of_the_load_ude() {
+    // docs/control-law.md §13.3: the velocity jump the observer takes at a strike (1 m/s on the
+    // load) is kept out of the UDEs' inputs; fed in, the load UDE takes it for a disturbance
+    // and the law pushes back on an impulse that is over
+    let (kept_out, e_out) = strike_areas(&[]);
+    let (fed_in, e_in) =
+        strike_areas(&["controller.options.velocity_estimate=\"observer-jumps-in-udes\""]);
+    for (o, i) in kept_out.iter().zip(&fed_in) {
+        assert!(
+            *i > 1.0,
+            "fed in, the estimate takes the strike's 1 m/s and more: {i}"
+        );
+        assert!(o < &(0.6 * i), "kept out {o} m/s against fed in {i} m/s");
+    }
+    assert!(
+        e_out < 0.9 * e_in,
+        "mean load error {e_out} m against {e_in} m"
+    );
+}

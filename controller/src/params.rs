@@ -354,32 +354,51 @@ choice_conversions!(AttitudePrediction);
 pub enum VelocityEstimate {
     /// The law's own observer: the declared filter (`options.velocity_cutoff_hz`) run on the
     /// measured positions with the law's estimated accelerations, which shows the velocities
-    /// without the filter's lag. Inactive where no filter is declared (true velocities). Default.
+    /// without the filter's lag; a jump it takes (a strike) is a jump of the state, kept out of
+    /// the UDEs' inputs. Inactive where no filter is declared (true velocities). Default.
     #[default]
     Observer,
     /// The measured velocities as they come.
     Measured,
+    /// The observer, with the jumps it takes fed to the UDEs as a disturbance (the default
+    /// before docs/control-law.md §13, strikes).
+    ObserverJumpsInUdes,
 }
 
 impl Choice for VelocityEstimate {
     const WHAT: &'static str = "velocity estimate";
-    const ALL: &'static [Self] = &[VelocityEstimate::Observer, VelocityEstimate::Measured];
+    const ALL: &'static [Self] = &[
+        VelocityEstimate::Observer,
+        VelocityEstimate::Measured,
+        VelocityEstimate::ObserverJumpsInUdes,
+    ];
     fn name(self) -> &'static str {
         match self {
             VelocityEstimate::Observer => "observer",
             VelocityEstimate::Measured => "measured",
+            VelocityEstimate::ObserverJumpsInUdes => "observer-jumps-in-udes",
         }
     }
     fn help(self) -> &'static str {
         match self {
             VelocityEstimate::Observer => {
-                "the declared velocity filter run on the measured positions with the law's estimated accelerations (no filter lag)"
+                "the declared velocity filter run on the measured positions with the law's estimated accelerations (no filter lag); its jumps (strikes) kept out of the UDEs"
             }
             VelocityEstimate::Measured => "the measured velocities",
+            VelocityEstimate::ObserverJumpsInUdes => {
+                "the observer, its jumps fed to the UDEs as a disturbance"
+            }
         }
     }
 }
 choice_conversions!(VelocityEstimate);
+
+impl LoadMassSource {
+    /// Whether the law estimates the load mass online.
+    pub fn is_estimated(self) -> bool {
+        self != LoadMassSource::Told
+    }
+}
 
 impl Choice for GainSchedule {
     const WHAT: &'static str = "gain schedule";
@@ -439,28 +458,40 @@ choice_conversions!(CableLengthSource);
 #[serde(rename_all = "kebab-case")]
 pub enum LoadMassSource {
     /// Estimated online from the measured motion and the delivered thrust
-    /// (`controller::estimators::LoadMassEstimate`), from the told `model.m_l`. Default.
+    /// (`controller::estimators::LoadMassEstimate`), from the told `model.m_l`; each change of
+    /// the estimate handed over to the load's two UDEs, so that the command does not jump with
+    /// it (docs/control-law.md §10). Default.
     #[default]
     Estimated,
     /// The told `model.m_l` throughout.
     Told,
+    /// Estimated, without the handover (the default before docs/control-law.md §10's handover).
+    EstimatedNoHandover,
 }
 
 impl Choice for LoadMassSource {
     const WHAT: &'static str = "load mass source";
-    const ALL: &'static [Self] = &[LoadMassSource::Estimated, LoadMassSource::Told];
+    const ALL: &'static [Self] = &[
+        LoadMassSource::Estimated,
+        LoadMassSource::Told,
+        LoadMassSource::EstimatedNoHandover,
+    ];
     fn name(self) -> &'static str {
         match self {
             LoadMassSource::Estimated => "estimated",
             LoadMassSource::Told => "told",
+            LoadMassSource::EstimatedNoHandover => "estimated-no-handover",
         }
     }
     fn help(self) -> &'static str {
         match self {
             LoadMassSource::Estimated => {
-                "estimated online from the measured motion and the delivered thrust, from the told model.m_l"
+                "estimated online from the measured motion and the delivered thrust, from the told model.m_l, each change handed over to the load UDEs"
             }
             LoadMassSource::Told => "the told model.m_l throughout",
+            LoadMassSource::EstimatedNoHandover => {
+                "estimated online, without handing its changes over to the load UDEs"
+            }
         }
     }
 }
@@ -672,11 +703,19 @@ impl LawOptions {
         }
     }
 
+    /// Whether the jumps the velocity observer takes are kept out of the UDEs' inputs
+    /// (docs/control-law.md §13, strikes).
+    pub fn jumps_out_of_udes(&self) -> bool {
+        self.velocity_estimate == VelocityEstimate::Observer
+    }
+
     /// The velocity observer's cut-off [Hz] where the law runs it (a velocity filter is
     /// declared; docs/control-law.md §13).
     pub fn observer_cutoff_hz(&self) -> Option<f64> {
         match (self.velocity_estimate, self.velocity_cutoff_hz) {
-            (VelocityEstimate::Observer, Some(f)) if f > 0.0 => {
+            (VelocityEstimate::Observer | VelocityEstimate::ObserverJumpsInUdes, Some(f))
+                if f > 0.0 =>
+            {
                 Some(if self.velocity_observer_hz > 0.0 {
                     self.velocity_observer_hz
                 } else {

@@ -78,7 +78,7 @@ fn another_laws_state_another_version_or_a_truncated_state_is_refused_and_change
     v1[at..at + 4].copy_from_slice(&1u32.to_le_bytes());
     let e = ude.restore_state(&v1).unwrap_err();
     assert!(
-        e.contains("format version 1; this build reads only version 4"),
+        e.contains("format version 1; this build reads only version 5"),
         "{e}"
     );
     let e = ude.restore_state(&before[..before.len() - 3]).unwrap_err();

@@ -34,9 +34,10 @@ fn identity<M: FmuModel>(standard: Standard) -> &'static str {
         Standard::Fmi3 => M::token3(),
     }
 }
+/// 7: the UDE law's state format 5 (the velocity observer's noise estimate); 6: format 4.
 /// 5: the model's clock moved into its own bytes (4 kept `t0`, `time` and the sample index
 /// here; 3 serialised the UDE law's filters field by field).
-const VERSION: u32 = 6;
+const VERSION: u32 = 7;
 
 fn state_code(s: State) -> u8 {
     match s {

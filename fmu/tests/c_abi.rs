@@ -552,7 +552,7 @@ fn a_state_of_an_older_format_version_is_refused_with_its_version() {
         bytes
     };
     // the format version follows the 8-byte magic: make it the previous one
-    for (b, v) in bytes[8..12].iter_mut().zip(5u32.to_le_bytes()) {
+    for (b, v) in bytes[8..12].iter_mut().zip(6u32.to_le_bytes()) {
         *b = v as std::ffi::c_char;
     }
     let mut restored: *mut std::ffi::c_void = std::ptr::null_mut();
@@ -561,7 +561,7 @@ fn a_state_of_an_older_format_version_is_refused_with_its_version() {
         &inst,
         s,
         ERROR,
-        "state format version 5 was written by another release of this FMU; this one reads only version 6",
+        "state format version 6 was written by another release of this FMU; this one reads only version 7",
     );
     assert!(restored.is_null());
 }

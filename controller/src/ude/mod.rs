@@ -46,7 +46,7 @@ use filters::varpi;
 pub use numdiff::NumericalDerivatives;
 
 /// Format of [`UdeController::save_state`]: 2 adds the cable-length and load-mass estimates.
-const STATE_VERSION: u32 = 4;
+const STATE_VERSION: u32 = 5;
 
 /// Jets carry orders 0..=3 (`F⃛_xd` is the highest derivative the law needs).
 pub const ORDERS: usize = 4;
@@ -252,7 +252,7 @@ impl UdeController {
         let o = &self.params.options;
         UdeFilters::LEN
             + (o.cable_length == CableLengthSource::Measured) as usize
-            + (o.load_mass == LoadMassSource::Estimated) as usize * LoadMassEstimate::LEN
+            + o.load_mass.is_estimated() as usize * LoadMassEstimate::LEN
             + o.predictor_gains().is_some() as usize * AttitudePredictor::LEN
             + o.observer_cutoff_hz().is_some() as usize * VelocityObserver::LEN
     }
@@ -279,9 +279,11 @@ impl UdeController {
             });
             rest = &rest[1..];
         }
-        self.load_mass = (o.load_mass == LoadMassSource::Estimated)
+        self.load_mass = o
+            .load_mass
+            .is_estimated()
             .then(|| LoadMassEstimate::from_vector(t, rest));
-        if o.load_mass == LoadMassSource::Estimated {
+        if o.load_mass.is_estimated() {
             rest = &rest[LoadMassEstimate::LEN..];
         }
         let tau_a = o.actuator_lag_s.unwrap_or(0.0);
@@ -642,6 +644,42 @@ impl UdeController {
     }
 }
 
+/// §10, the handover: the load-mass estimate moving from `m̂` (`before`) to `m_l` [kg],
+/// handed over to the load's two UDEs (`model`: the believed `m_Q`, `g`). The thrust the law commands scales with `m_Q + m̂`
+/// (input transform (7): `T_x ∝ m̂`, `F_x ∝ (m_Q + m̂)/m̂ · T_x`), so the load's acceleration
+/// along the commanded specific force `f = F_xd/m̂ = a_L - g e3` scales by
+/// `(m_Q + m̂)/(m_Q + m_L)`, and the lumped disturbances `Δ_L` (16) and the aware model's `c_L`
+/// (§4.3) move by `∂Δ_L/∂m̂ δ = f δ/(m_Q + m̂)` when `m̂` moves by `δ`: both estimates are moved
+/// by as much, so that the command is continuous (to first order in `δ`) instead of a step the
+/// UDEs must take up at their bandwidth.
+fn hand_over_mass(filters: &mut UdeFilters, model: &ModelParams, before: f64, m_l: f64) {
+    let dm = m_l - before;
+    if !(dm != 0.0 && dm.is_finite()) {
+        return;
+    }
+    let shift = (filters.a_l - e3() * model.g) * (dm / (model.m_q + before));
+    filters.delta_l += shift;
+    filters.c_l += shift;
+}
+
+/// §13, strikes: the jump the velocity observer took this sample (`jumps`: the load's and the
+/// quadrotor's velocity changes beyond its filter's gain [m/s]) is a jump of the state (a
+/// strike's impulse, over), not a disturbance that lasts: the UDEs' measured signals `y_L = v_L`
+/// and `y_C = S(n)ω` at the last update are moved by the jump, so that their increments over
+/// the sample, which the filters take in (§5), exclude it. `m` carries the observed velocities.
+fn keep_jumps_out_of_udes(filters: &mut UdeFilters, m: &Measurement, jumps: [Vector3<f64>; 2]) {
+    if jumps == [Vector3::zeros(); 2] {
+        return;
+    }
+    let mut before = *m;
+    before.load_velocity -= jumps[0];
+    before.quad_velocity -= jumps[1];
+    if let (Ok((n1, w1)), Ok((n0, w0))) = (m.cable_state(), before.cable_state()) {
+        filters.y_l += jumps[0];
+        filters.y_c += n1.cross(&w1) - n0.cross(&w0);
+    }
+}
+
 /// The steps of [`UdeController::update`], in order.
 impl UdeController {
     /// The update with the model in use set: measure the cable, advance the UDEs, evaluate the
@@ -820,7 +858,7 @@ impl Controller for UdeController {
         // §10: the load mass the law uses now (estimated from the second update on)
         let o = &self.params.options;
         let tau_a = o.actuator_lag_s.unwrap_or(0.0);
-        let estimate_mass = o.load_mass == LoadMassSource::Estimated;
+        let estimate_mass = o.load_mass.is_estimated();
         let velocities = match o.velocity_cutoff_hz {
             Some(f) if f > 0.0 => VelocitySource::Differenced { cutoff_hz: f },
             _ => VelocitySource::True,
@@ -832,6 +870,12 @@ impl Controller for UdeController {
             .map(|e| e.advance(t, m, &reference.p[2], told3, tau_a, velocities));
         let m_l = load_mass.map_or(told_model.m_l, |e| e.m_l);
         let previous_model = self.model;
+        let previous_filters = self.filters;
+        if let (LoadMassSource::Estimated, Some(f), Some(e)) =
+            (o.load_mass, self.filters.as_mut(), &self.load_mass)
+        {
+            hand_over_mass(f, &told_model, e.m_l, m_l);
+        }
         self.model = ModelParams {
             ell,
             m_l,
@@ -845,18 +889,30 @@ impl Controller for UdeController {
         });
         // §13: the velocities without the filter's lag
         let positions = (m.load_position, m.quad_position);
-        let observer = o
+        let observed = o
             .observer_cutoff_hz()
             .map(|f| match &self.velocity_observer {
-                Some(e) => e.advance(t, positions, f, o.velocity_jump_m),
-                None => VelocityObserver::start(t, positions, (m.load_velocity, m.quad_velocity)),
+                Some(e) => e.advance_with_jumps(t, positions, f, o.velocity_jump_m),
+                None => (
+                    VelocityObserver::start(
+                        t,
+                        positions,
+                        (m.load_velocity, m.quad_velocity),
+                        o.velocity_jump_m,
+                    ),
+                    [Vector3::zeros(); 2],
+                ),
             });
+        let observer = observed.map(|(e, _)| e);
         let mut m_law = *m;
         if let Some(p) = &predictor {
             m_law.attitude = p.predicted(&m.attitude);
         }
-        if let Some(e) = &observer {
+        if let Some((e, jumps)) = &observed {
             (m_law.load_velocity, m_law.quad_velocity) = (e.v_l, e.v_q);
+            if let (true, Some(f)) = (o.jumps_out_of_udes(), self.filters.as_mut()) {
+                keep_jumps_out_of_udes(f, &m_law, *jumps);
+            }
         }
         match self.update_law(t, &m_law, reference) {
             Ok(mut out) => {
@@ -886,6 +942,7 @@ impl Controller for UdeController {
             }
             Err(e) => {
                 self.model = previous_model;
+                self.filters = previous_filters;
                 Err(e)
             }
         }
@@ -905,7 +962,7 @@ impl Controller for UdeController {
         "ude"
     }
 
-    /// Format 4 (formats 1 to 3 are refused): the four UDE filters (`t`, `Δ̂_L`, `Δ̂_C`, `y_L`, `y_C`,
+    /// Format 5 (formats 1 to 4 are refused): the four UDE filters (`t`, `Δ̂_L`, `Δ̂_C`, `y_L`, `y_C`,
     /// `a_L`, `a_C`, `c_L`, `c_C`, `a_X`, `a_Y`, and the rates of `a_X`, `a_Y`), then the
     /// numerical differentiator (`t`, the last samples of `F_xd`, `ω_d`, `r_d`, their filtered
     /// rates, the valid samples seen of each), then the cable-length estimate (`ℓ̂`, `t`, the
@@ -1019,5 +1076,84 @@ impl Controller for UdeController {
 
     fn clone_box(&self) -> Box<dyn Controller> {
         Box::new(self.clone())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! The handover of docs/control-law.md §10: where the load-mass estimate moves by `δ`, the
+    //! law moves the load's two UDE estimates by `f δ/(m_Q + m̂)`, so that its thrust does not
+    //! step with the estimate; without it the thrust steps by about `δ ‖f‖` (the input
+    //! transform (7) scales the thrust with `m_Q + m̂`).
+    use super::*;
+    use crate::math::exp_so3;
+    use crate::trajectory::{ConstantSpeed, Trajectory, Viviani};
+
+    /// A measurement that moves (so every filter has state).
+    fn measurement(t: f64) -> Measurement {
+        let p_l = Vector3::new(0.5 - 0.1 * t, 0.02 * t.sin(), -1.0 + 0.01 * t);
+        let n = Vector3::new(0.05 * (2.0 * t).sin(), 0.03 * t.cos(), -1.0).normalize();
+        Measurement {
+            load_position: p_l,
+            load_velocity: Vector3::new(-0.1, 0.02 * t.cos(), 0.01),
+            quad_position: p_l + n * 0.6,
+            quad_velocity: Vector3::new(-0.1 + 0.06 * (2.0 * t).cos(), 0.0, 0.01),
+            attitude: exp_so3(&Vector3::new(0.02 * t.sin(), -0.01, 0.1 * t)),
+        }
+    }
+
+    /// The thrust at the update after 300 (1 kHz) [N]: as it was, and with the mass estimate
+    /// stepped by `dm` [kg] just before it, without and with that step handed over.
+    fn thrusts_with_a_mass_step(dm: f64) -> [f64; 3] {
+        let traj = ConstantSpeed::new(Viviani, 0.5, Vector3::zeros());
+        let mut c = UdeController::new(UdeParams::default());
+        let mut t = 0.0;
+        for i in 0..300 {
+            t = i as f64 * 1e-3;
+            c.update(t, &measurement(t), &traj.sample(t)).unwrap();
+        }
+        let next = t + 1e-3;
+        let thrust = |mut d: UdeController| {
+            let out = d
+                .update(next, &measurement(next), &traj.sample(next))
+                .unwrap();
+            out.command.thrust
+        };
+        let step = |hand_over: bool| {
+            let mut d = c.clone();
+            let e = d.load_mass.as_mut().unwrap();
+            let m0 = e.m_l;
+            e.m_l += dm;
+            if hand_over {
+                hand_over_mass(d.filters.as_mut().unwrap(), &d.params.model, m0, m0 + dm);
+            }
+            d
+        };
+        [thrust(c.clone()), thrust(step(false)), thrust(step(true))]
+    }
+
+    #[test]
+    fn a_step_of_the_mass_estimate_handed_over_steps_the_thrust_a_tenth_as_much() {
+        for dm in [1e-3, 5e-3] {
+            // 2 % and 10 % of the default 0.05 kg
+            let [t0, without, with] = thrusts_with_a_mass_step(dm);
+            let [_, half, _] = thrusts_with_a_mass_step(dm / 2.0);
+            let (without, with, half) =
+                ((without - t0).abs(), (with - t0).abs(), (half - t0).abs());
+            // without the handover the thrust steps in proportion to δ, by δ ‖f‖ (‖f‖ of the
+            // order of g)
+            assert!(
+                without > 0.2 * dm * 9.81,
+                "without the handover: {without} N"
+            );
+            assert!((without / half - 2.0).abs() < 0.05, "first order without");
+            // with it, the step through (7) is gone; what is left (7 % at δ = 0.001 kg,
+            // measured) is the estimate's other, smaller paths into the law (the
+            // attitude-error terms, the jets)
+            assert!(
+                with < 0.1 * without,
+                "with the handover the thrust still steps by {with} N (without: {without} N)"
+            );
+        }
     }
 }
