@@ -95,7 +95,7 @@ pub struct Options {
 
 /// The default law's options that `--compare` turns back one at a time: the column's name and
 /// its `--set` (docs/control-law.md §11).
-pub const VARIANTS: [(&str, &str); 4] = [
+pub const VARIANTS: [(&str, &str); 6] = [
     (
         "ude, attitude measured",
         "controller.options.attitude_prediction=\"off\"",
@@ -104,7 +104,15 @@ pub const VARIANTS: [(&str, &str); 4] = [
         "ude, velocities measured",
         "controller.options.velocity_estimate=\"measured\"",
     ),
+    (
+        "ude, jumps into the UDEs",
+        "controller.options.velocity_estimate=\"observer-jumps-in-udes\"",
+    ),
     ("ude, mass told", "controller.options.load_mass=\"told\""),
+    (
+        "ude, mass without handover",
+        "controller.options.load_mass=\"estimated-no-handover\"",
+    ),
     ("ude, l told", "controller.options.cable_length=\"told\""),
 ];
 

@@ -59,10 +59,11 @@ pub struct VelocityObserver {
 }
 
 /// The jump threshold in use is at least this many root-mean-square innovation distances
-/// (`θ' = max(θ, κ √noise)`): with the paper's 0.3 mm motion capture `κ √noise` ≈ 2.9 mm, under
+/// (`θ' = max(θ, κ √noise)`): with the paper's 0.3 mm motion capture `κ √noise` ≈ 2.2 mm, under
 /// the declared `θ` = 3 mm; with a noisier one the threshold rises with the noise, so that noise
-/// is never taken for a jump (docs/control-law.md §13).
-pub const JUMP_NOISE_FACTOR: f64 = 4.0;
+/// is never taken for a jump (docs/control-law.md §13). Beyond `κ` = 3 rms, the norm of a 3-D
+/// Gaussian innovation lies with a probability of about 6e-6 a sample.
+pub const JUMP_NOISE_FACTOR: f64 = 3.0;
 /// Time constant of the innovation's mean square [s].
 pub const NOISE_TIME_CONSTANT_S: f64 = 1.0;
 
@@ -73,7 +74,7 @@ impl VelocityObserver {
     /// Started on a measurement (its positions and velocities), no acceleration held, the
     /// innovation's mean square at `θ²` (`jump` [m]): until it has seen the noise, the threshold
     /// in use is `κ θ` and falls to the noise's over a few [`NOISE_TIME_CONSTANT_S`] (to `θ` in
-    /// 2.8 s with the paper's 0.3 mm motion capture), so that no noise is taken for a jump
+    /// 2.9 s with the paper's 0.3 mm motion capture), so that no noise is taken for a jump
     /// before the observer knows it.
     pub fn start(
         t: f64,

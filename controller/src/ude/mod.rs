@@ -652,14 +652,26 @@ impl UdeController {
 /// (§4.3) move by `∂Δ_L/∂m̂ δ = f δ/(m_Q + m̂)` when `m̂` moves by `δ`: both estimates are moved
 /// by as much, so that the command is continuous (to first order in `δ`) instead of a step the
 /// UDEs must take up at their bandwidth.
-fn hand_over_mass(filters: &mut UdeFilters, model: &ModelParams, before: f64, m_l: f64) {
+/// An estimate whose bandwidth is 0 (the `nominal` law's, `k_X = 0`) is no estimator: it is
+/// left at 0, and the command steps as without the handover.
+fn hand_over_mass(
+    filters: &mut UdeFilters,
+    gains: &Gains,
+    model: &ModelParams,
+    before: f64,
+    m_l: f64,
+) {
     let dm = m_l - before;
     if !(dm != 0.0 && dm.is_finite()) {
         return;
     }
     let shift = (filters.a_l - e3() * model.g) * (dm / (model.m_q + before));
-    filters.delta_l += shift;
-    filters.c_l += shift;
+    if gains.k_l > 0.0 {
+        filters.delta_l += shift;
+    }
+    if gains.k_x > 0.0 {
+        filters.c_l += shift;
+    }
 }
 
 /// §13, strikes: the jump the velocity observer took this sample (`jumps`: the load's and the
@@ -874,7 +886,7 @@ impl Controller for UdeController {
         if let (LoadMassSource::Estimated, Some(f), Some(e)) =
             (o.load_mass, self.filters.as_mut(), &self.load_mass)
         {
-            hand_over_mass(f, &told_model, e.m_l, m_l);
+            hand_over_mass(f, &self.gains, &told_model, e.m_l, m_l);
         }
         self.model = ModelParams {
             ell,
@@ -1125,7 +1137,13 @@ mod tests {
             let m0 = e.m_l;
             e.m_l += dm;
             if hand_over {
-                hand_over_mass(d.filters.as_mut().unwrap(), &d.params.model, m0, m0 + dm);
+                hand_over_mass(
+                    d.filters.as_mut().unwrap(),
+                    &d.gains,
+                    &d.params.model,
+                    m0,
+                    m0 + dm,
+                );
             }
             d
         };
