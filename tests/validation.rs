@@ -106,22 +106,33 @@ fn validation_holds_the_papers_experimental_results_and_comparison_and_writes_th
     for r in &report.rows {
         assert_eq!(
             r.variants.iter().map(|v| v.0).collect::<Vec<_>>(),
-            [0, 1, 2, 3],
+            (0..qsls::validate::VARIANTS.len()).collect::<Vec<_>>(),
             "{}",
             r.summary.scenario
         );
     }
     let mean = |name: &str, i: usize| row(name).variants[i].1.mean_load_error_m;
     assert!(mean("exp-wind", 0) != row("exp-wind").summary.mean_load_error_m);
+    let column = |name: &str| {
+        qsls::validate::VARIANTS
+            .iter()
+            .position(|v| v.0 == name)
+            .unwrap()
+    };
+    let default = |name: &str| row(name).summary.mean_load_error_m;
     // (the motion-capture velocities as they come instead of the law's observer,
-    // docs/control-law.md §13: measured 17.96 mm against 1.74)
-    assert!(
-        mean("exp-lissajous-1.0", 1) > 5.0 * row("exp-lissajous-1.0").summary.mean_load_error_m
-    );
-    // (told the wrong 0.03 kg instead of estimating it: measured 35.02 mm against 1.74)
-    assert!(
-        mean("exp-lissajous-1.0", 2) > 5.0 * row("exp-lissajous-1.0").summary.mean_load_error_m
-    );
+    // docs/control-law.md §13: measured 17.98 mm against 1.73)
+    let i = column("ude, velocities measured");
+    assert!(mean("exp-lissajous-1.0", i) > 5.0 * default("exp-lissajous-1.0"));
+    // (told the wrong 0.03 kg instead of estimating it: measured 35.02 mm against 1.73)
+    let i = column("ude, mass told");
+    assert!(mean("exp-lissajous-1.0", i) > 5.0 * default("exp-lissajous-1.0"));
+    // (the strikes fed to the UDEs, §13: measured 44.72 mm against 32.97)
+    let i = column("ude, jumps into the UDEs");
+    assert!(mean("exp-strikes", i) > 1.2 * default("exp-strikes"));
+    // (the mass estimate's moves not handed over, §10: measured 0.494 mm against 0.402)
+    let i = column("ude, mass without handover");
+    assert!(mean("exp-cable-length", i) > 1.1 * default("exp-cable-length"));
     assert_eq!(row("exp-strikes").checks.len(), 4);
     // 2 signs, 2 estimates within 10 % of the external-force part, 4 recoveries
     assert_eq!(row("exp-wind").checks.len(), 8);
