@@ -150,4 +150,7 @@ fn validation_holds_the_papers_experimental_results_and_comparison_and_writes_th
             assert_eq!(&bytes[1..4], b"PNG");
         }
     }
+    // the report with its runs and plots is about 290 MB: gone when the test passes (kept for
+    // inspection where an assertion fails)
+    std::fs::remove_dir_all(&dir).ok();
 }
