@@ -640,35 +640,28 @@ macro_rules! export_fmi3 {
             $crate::abi3::no_such_type3::<$m>(c, stringify!($name), $crate::abi3::SET_STATES, vr, nvr)
         }
     };
-    (@unsupported0 $m:ty, $name:ident, $why:expr) => {
+    (@unsupported $m:ty, $name:ident, ($($arg:ident: $t:ty),*), $why:expr) => {
         #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn $name(c: $crate::abi3::fmi3Instance) -> $crate::abi3::fmi3Status {
+        pub unsafe extern "C" fn $name(
+            c: $crate::abi3::fmi3Instance, $($arg: $t),*
+        ) -> $crate::abi3::fmi3Status {
             $crate::abi3::unsupported::<$m>(c, stringify!($name), $why)
         }
     };
+    (@unsupported0 $m:ty, $name:ident, $why:expr) => {
+        $crate::export_fmi3!(@unsupported $m, $name, (), $why);
+    };
     (@unsupported_f64in $m:ty, $name:ident) => {
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn $name(
-            c: $crate::abi3::fmi3Instance, _x: *const ::std::ffi::c_double, _n: usize,
-        ) -> $crate::abi3::fmi3Status {
-            $crate::abi3::unsupported::<$m>(c, stringify!($name), "a Model Exchange function: this FMU is Co-Simulation only")
-        }
+        $crate::export_fmi3!(@unsupported $m, $name, (_x: *const ::std::ffi::c_double, _n: usize),
+            "a Model Exchange function: this FMU is Co-Simulation only");
     };
     (@unsupported_f64out $m:ty, $name:ident) => {
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn $name(
-            c: $crate::abi3::fmi3Instance, _x: *mut ::std::ffi::c_double, _n: usize,
-        ) -> $crate::abi3::fmi3Status {
-            $crate::abi3::unsupported::<$m>(c, stringify!($name), "a Model Exchange function: this FMU is Co-Simulation only")
-        }
+        $crate::export_fmi3!(@unsupported $m, $name, (_x: *mut ::std::ffi::c_double, _n: usize),
+            "a Model Exchange function: this FMU is Co-Simulation only");
     };
     (@unsupported_count $m:ty, $name:ident) => {
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn $name(
-            c: $crate::abi3::fmi3Instance, _n: *mut usize,
-        ) -> $crate::abi3::fmi3Status {
-            $crate::abi3::unsupported::<$m>(c, stringify!($name), "a Model Exchange function: this FMU is Co-Simulation only")
-        }
+        $crate::export_fmi3!(@unsupported $m, $name, (_n: *mut usize),
+            "a Model Exchange function: this FMU is Co-Simulation only");
     };
     ($model:ty) => {
         const _: () = {
@@ -741,10 +734,7 @@ macro_rules! export_fmi3 {
             pub unsafe extern "C" fn fmi3ExitInitializationMode(c: fmi3Instance) -> fmi3Status {
                 $crate::abi3::fmi3ExitInitializationMode::<M>(c)
             }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3EnterEventMode(c: fmi3Instance) -> fmi3Status {
-                unsupported::<M>(c, "fmi3EnterEventMode", "this FMU has no event mode (hasEventMode = false)")
-            }
+            $crate::export_fmi3!(@unsupported0 M, fmi3EnterEventMode, "this FMU has no event mode (hasEventMode = false)");
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3Terminate(c: fmi3Instance) -> fmi3Status {
                 $crate::abi3::fmi3Terminate::<M>(c)
@@ -833,20 +823,8 @@ macro_rules! export_fmi3 {
             ) -> fmi3Status {
                 no_such_type3::<M>(c, "fmi3SetClock", SET_STATES, vr, nvr)
             }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
-                c: fmi3Instance, _vr: VR, _n: *mut usize,
-            ) -> fmi3Status {
-                unsupported::<M>(c, "fmi3GetNumberOfVariableDependencies", "not provided (providesPerElementDependencies = false)")
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetVariableDependencies(
-                c: fmi3Instance, _dependent: VR, _element_dependent: *mut usize,
-                _independents: *mut VR, _element_independent: *mut usize,
-                _kinds: *mut c_int, _n: usize,
-            ) -> fmi3Status {
-                unsupported::<M>(c, "fmi3GetVariableDependencies", "not provided (providesPerElementDependencies = false)")
-            }
+            $crate::export_fmi3!(@unsupported M, fmi3GetNumberOfVariableDependencies, (_vr: VR, _n: *mut usize), "not provided (providesPerElementDependencies = false)");
+            $crate::export_fmi3!(@unsupported M, fmi3GetVariableDependencies, (_dependent: VR, _element_dependent: *mut usize, _independents: *mut VR, _element_independent: *mut usize, _kinds: *mut c_int, _n: usize), "not provided (providesPerElementDependencies = false)");
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3GetFMUState(c: fmi3Instance, s: *mut fmi3FMUState) -> fmi3Status {
                 $crate::abi3::fmi3GetFMUState::<M>(c, s)
@@ -877,92 +855,23 @@ macro_rules! export_fmi3 {
             ) -> fmi3Status {
                 $crate::abi3::fmi3DeserializeFMUState::<M>(c, bytes, size, s)
             }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
-                c: fmi3Instance, _u: *const VR, _nu: usize, _k: *const VR, _nk: usize,
-                _seed: *const c_double, _ns: usize, _sens: *mut c_double, _nsens: usize,
-            ) -> fmi3Status {
-                unsupported::<M>(c, "fmi3GetDirectionalDerivative", "not provided (providesDirectionalDerivatives = false)")
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetAdjointDerivative(
-                c: fmi3Instance, _u: *const VR, _nu: usize, _k: *const VR, _nk: usize,
-                _seed: *const c_double, _ns: usize, _sens: *mut c_double, _nsens: usize,
-            ) -> fmi3Status {
-                unsupported::<M>(c, "fmi3GetAdjointDerivative", "not provided (providesAdjointDerivatives = false)")
-            }
+            $crate::export_fmi3!(@unsupported M, fmi3GetDirectionalDerivative, (_u: *const VR, _nu: usize, _k: *const VR, _nk: usize, _seed: *const c_double, _ns: usize, _sens: *mut c_double, _nsens: usize), "not provided (providesDirectionalDerivatives = false)");
+            $crate::export_fmi3!(@unsupported M, fmi3GetAdjointDerivative, (_u: *const VR, _nu: usize, _k: *const VR, _nk: usize, _seed: *const c_double, _ns: usize, _sens: *mut c_double, _nsens: usize), "not provided (providesAdjointDerivatives = false)");
             $crate::export_fmi3!(@unsupported0 M, fmi3EnterConfigurationMode, "this FMU has no structural parameters (no configuration mode)");
             $crate::export_fmi3!(@unsupported0 M, fmi3ExitConfigurationMode, "this FMU has no structural parameters (no configuration mode)");
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetIntervalDecimal(
-                c: fmi3Instance, _vr: *const VR, _n: usize, _i: *mut c_double, _q: *mut c_int,
-            ) -> fmi3Status {
-                unsupported::<M>(c, "fmi3GetIntervalDecimal", "this FMU has no clocks")
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetIntervalFraction(
-                c: fmi3Instance, _vr: *const VR, _n: usize, _c: *mut u64, _r: *mut u64,
-                _q: *mut c_int,
-            ) -> fmi3Status {
-                unsupported::<M>(c, "fmi3GetIntervalFraction", "this FMU has no clocks")
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetShiftDecimal(
-                c: fmi3Instance, _vr: *const VR, _n: usize, _s: *mut c_double,
-            ) -> fmi3Status {
-                unsupported::<M>(c, "fmi3GetShiftDecimal", "this FMU has no clocks")
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetShiftFraction(
-                c: fmi3Instance, _vr: *const VR, _n: usize, _c: *mut u64, _r: *mut u64,
-            ) -> fmi3Status {
-                unsupported::<M>(c, "fmi3GetShiftFraction", "this FMU has no clocks")
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetIntervalDecimal(
-                c: fmi3Instance, _vr: *const VR, _n: usize, _i: *const c_double,
-            ) -> fmi3Status {
-                unsupported::<M>(c, "fmi3SetIntervalDecimal", "this FMU has no clocks")
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetIntervalFraction(
-                c: fmi3Instance, _vr: *const VR, _n: usize, _c: *const u64, _r: *const u64,
-            ) -> fmi3Status {
-                unsupported::<M>(c, "fmi3SetIntervalFraction", "this FMU has no clocks")
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetShiftDecimal(
-                c: fmi3Instance, _vr: *const VR, _n: usize, _s: *const c_double,
-            ) -> fmi3Status {
-                unsupported::<M>(c, "fmi3SetShiftDecimal", "this FMU has no clocks")
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetShiftFraction(
-                c: fmi3Instance, _vr: *const VR, _n: usize, _c: *const u64, _r: *const u64,
-            ) -> fmi3Status {
-                unsupported::<M>(c, "fmi3SetShiftFraction", "this FMU has no clocks")
-            }
+            $crate::export_fmi3!(@unsupported M, fmi3GetIntervalDecimal, (_vr: *const VR, _n: usize, _i: *mut c_double, _q: *mut c_int), "this FMU has no clocks");
+            $crate::export_fmi3!(@unsupported M, fmi3GetIntervalFraction, (_vr: *const VR, _n: usize, _c: *mut u64, _r: *mut u64, _q: *mut c_int), "this FMU has no clocks");
+            $crate::export_fmi3!(@unsupported M, fmi3GetShiftDecimal, (_vr: *const VR, _n: usize, _s: *mut c_double), "this FMU has no clocks");
+            $crate::export_fmi3!(@unsupported M, fmi3GetShiftFraction, (_vr: *const VR, _n: usize, _c: *mut u64, _r: *mut u64), "this FMU has no clocks");
+            $crate::export_fmi3!(@unsupported M, fmi3SetIntervalDecimal, (_vr: *const VR, _n: usize, _i: *const c_double), "this FMU has no clocks");
+            $crate::export_fmi3!(@unsupported M, fmi3SetIntervalFraction, (_vr: *const VR, _n: usize, _c: *const u64, _r: *const u64), "this FMU has no clocks");
+            $crate::export_fmi3!(@unsupported M, fmi3SetShiftDecimal, (_vr: *const VR, _n: usize, _s: *const c_double), "this FMU has no clocks");
+            $crate::export_fmi3!(@unsupported M, fmi3SetShiftFraction, (_vr: *const VR, _n: usize, _c: *const u64, _r: *const u64), "this FMU has no clocks");
             $crate::export_fmi3!(@unsupported0 M, fmi3EvaluateDiscreteStates, "not provided (providesEvaluateDiscreteStates = false)");
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
-                c: fmi3Instance, _a: *mut fmi3Boolean, _b: *mut fmi3Boolean,
-                _d: *mut fmi3Boolean, _e: *mut fmi3Boolean, _f: *mut fmi3Boolean,
-                _g: *mut c_double,
-            ) -> fmi3Status {
-                unsupported::<M>(c, "fmi3UpdateDiscreteStates", "this FMU has no event mode (hasEventMode = false)")
-            }
+            $crate::export_fmi3!(@unsupported M, fmi3UpdateDiscreteStates, (_a: *mut fmi3Boolean, _b: *mut fmi3Boolean, _d: *mut fmi3Boolean, _e: *mut fmi3Boolean, _f: *mut fmi3Boolean, _g: *mut c_double), "this FMU has no event mode (hasEventMode = false)");
             $crate::export_fmi3!(@unsupported0 M, fmi3EnterContinuousTimeMode, "a Model Exchange function: this FMU is Co-Simulation only");
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
-                c: fmi3Instance, _no_set: fmi3Boolean, _enter: *mut fmi3Boolean,
-                _terminate: *mut fmi3Boolean,
-            ) -> fmi3Status {
-                unsupported::<M>(c, "fmi3CompletedIntegratorStep", "a Model Exchange function: this FMU is Co-Simulation only")
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetTime(c: fmi3Instance, _t: c_double) -> fmi3Status {
-                unsupported::<M>(c, "fmi3SetTime", "a Model Exchange function: this FMU is Co-Simulation only")
-            }
+            $crate::export_fmi3!(@unsupported M, fmi3CompletedIntegratorStep, (_no_set: fmi3Boolean, _enter: *mut fmi3Boolean, _terminate: *mut fmi3Boolean), "a Model Exchange function: this FMU is Co-Simulation only");
+            $crate::export_fmi3!(@unsupported M, fmi3SetTime, (_t: c_double), "a Model Exchange function: this FMU is Co-Simulation only");
             $crate::export_fmi3!(@unsupported_f64in M, fmi3SetContinuousStates);
             $crate::export_fmi3!(@unsupported_f64out M, fmi3GetContinuousStateDerivatives);
             $crate::export_fmi3!(@unsupported_f64out M, fmi3GetEventIndicators);
@@ -971,13 +880,7 @@ macro_rules! export_fmi3 {
             $crate::export_fmi3!(@unsupported_count M, fmi3GetNumberOfEventIndicators);
             $crate::export_fmi3!(@unsupported_count M, fmi3GetNumberOfContinuousStates);
             $crate::export_fmi3!(@unsupported0 M, fmi3EnterStepMode, "this FMU has no event mode: it is in step mode after fmi3ExitInitializationMode");
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetOutputDerivatives(
-                c: fmi3Instance, _vr: *const VR, _nvr: usize, _order: *const i32,
-                _v: *mut c_double, _nv: usize,
-            ) -> fmi3Status {
-                unsupported::<M>(c, "fmi3GetOutputDerivatives", "not supported (maxOutputDerivativeOrder = 0)")
-            }
+            $crate::export_fmi3!(@unsupported M, fmi3GetOutputDerivatives, (_vr: *const VR, _nvr: usize, _order: *const i32, _v: *mut c_double, _nv: usize), "not supported (maxOutputDerivativeOrder = 0)");
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3DoStep(
                 c: fmi3Instance, t: c_double, h: c_double, no_set: fmi3Boolean,
@@ -986,12 +889,7 @@ macro_rules! export_fmi3 {
             ) -> fmi3Status {
                 unsafe { $crate::abi3::fmi3DoStep::<M>(c, t, h, no_set, event, terminate, early, last) }
             }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3ActivateModelPartition(
-                c: fmi3Instance, _clock: VR, _t: c_double,
-            ) -> fmi3Status {
-                unsupported::<M>(c, "fmi3ActivateModelPartition", "a Scheduled Execution function: this FMU is Co-Simulation only")
-            }
+            $crate::export_fmi3!(@unsupported M, fmi3ActivateModelPartition, (_clock: VR, _t: c_double), "a Scheduled Execution function: this FMU is Co-Simulation only");
         };
     };
 }

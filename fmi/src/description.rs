@@ -1,7 +1,7 @@
 //! `modelDescription.xml`, the GUID and `documentation/index.html` of a model, all generated
 //! from its variable table and its [`ModelInfo`].
 
-use crate::variables::{Causality, Kind, UNITS, Variability, Variable, Variables};
+use crate::variables::{Causality, EnumType, Kind, UNITS, Variability, Variable, Variables};
 use sha2::{Digest, Sha256};
 use std::fmt::Write;
 
@@ -82,6 +82,18 @@ fn unit_definitions(x: &mut String) {
     *x += "  </UnitDefinitions>\n";
 }
 
+/// The `<Item>`s of an enumeration type, each on its own line after `indent` (FMI 2 and 3 write
+/// them alike; the value is the item's position).
+fn enumeration_items(x: &mut String, t: &EnumType, indent: &str) {
+    for (value, (name, desc)) in t.items.iter().enumerate() {
+        let _ = writeln!(
+            x,
+            r#"{indent}<Item name="{name}" value="{value}" description="{}"/>"#,
+            escape(desc)
+        );
+    }
+}
+
 /// `<LogCategories>`, their descriptions naming the statuses of `prefix` (`fmi2`, `fmi3`).
 fn log_categories(x: &mut String, prefix: &str) {
     *x += "  <LogCategories>\n";
@@ -134,13 +146,7 @@ pub fn xml_with_guid<B>(info: &ModelInfo, vars: &Variables<B>, guid: &str) -> St
         for t in &vars.types {
             let _ = writeln!(x, r#"    <SimpleType name="{}">"#, t.name);
             x += "      <Enumeration>\n";
-            for (value, (name, desc)) in t.items.iter().enumerate() {
-                let _ = writeln!(
-                    x,
-                    r#"        <Item name="{name}" value="{value}" description="{}"/>"#,
-                    escape(desc)
-                );
-            }
+            enumeration_items(&mut x, t, "        ");
             x += "      </Enumeration>\n    </SimpleType>\n";
         }
         x += "  </TypeDefinitions>\n";
@@ -310,13 +316,7 @@ pub fn xml3_with_token<B>(info: &ModelInfo, vars: &Variables<B>, token: &str) ->
         x += "  <TypeDefinitions>\n";
         for t in &vars.types {
             let _ = writeln!(x, r#"    <EnumerationType name="{}">"#, t.name);
-            for (value, (name, desc)) in t.items.iter().enumerate() {
-                let _ = writeln!(
-                    x,
-                    r#"      <Item name="{name}" value="{value}" description="{}"/>"#,
-                    escape(desc)
-                );
-            }
+            enumeration_items(&mut x, t, "      ");
             x += "    </EnumerationType>\n";
         }
         x += "  </TypeDefinitions>\n";
