@@ -478,7 +478,7 @@ pub struct StabilityReport {
     pub scenario: String,
     /// The plant the scenario flies (`analytic`, `mujoco`, `rigid`); the one linearised is
     /// the rigid-body plant, with the law declared its motors and rate loop.
-    pub scenario_plant: String,
+    pub scenario_plant: PlantKind,
     pub control_period_s: f64,
     pub motor_time_constant_s: f64,
     pub state_len: usize,
@@ -588,7 +588,7 @@ pub fn analyse(s: &Scenario) -> Result<StabilityReport, String> {
     }
     Ok(StabilityReport {
         scenario: s.name.clone(),
-        scenario_plant: s.plant.kind.name().into(),
+        scenario_plant: s.plant.kind,
         control_period_s: s.control_period_s,
         motor_time_constant_s: s.plant.airframe.motor_time_constant,
         state_len: map.len(),
@@ -614,7 +614,7 @@ impl StabilityReport {
             "{}: the sampled closed loop about its hover, linearised on the rigid-body plant\n",
             self.scenario
         );
-        if self.scenario_plant == "analytic" {
+        if self.scenario_plant == PlantKind::Analytic {
             o += "  (the scenario flies the analytic plant, which has no rate loop or motors: the law is declared the rigid plant's, as --plant rigid flies it)\n";
         }
         o += &format!(

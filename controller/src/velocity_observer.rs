@@ -226,12 +226,14 @@ mod tests {
         v_prev + ((p1 - p0) / h - v_prev) * alpha
     }
 
-    /// The observer with a noiseless history (its threshold in use is the declared `θ`).
-    fn quiet(o: VelocityObserver) -> VelocityObserver {
+    /// The observer at rest at the origin with a noiseless history (its threshold in use is the
+    /// declared `θ`, `jump`).
+    fn quiet_at_rest(jump: f64) -> VelocityObserver {
+        let zero = Vector3::zeros();
         VelocityObserver {
             noise_l: 0.0,
             noise_q: 0.0,
-            ..o
+            ..VelocityObserver::start(0.0, (zero, zero), (zero, zero), jump)
         }
     }
 
@@ -344,13 +346,7 @@ mod tests {
     fn a_jump_beyond_twice_the_threshold_is_taken_whole_and_noise_below_it_is_filtered() {
         let (h, f, jump) = (0.01, 15.0, 0.003);
         let alpha = 1.0 - (-2.0 * std::f64::consts::PI * f * h).exp();
-        let p0 = Vector3::zeros();
-        let obs = quiet(VelocityObserver::start(
-            0.0,
-            (p0, p0),
-            (Vector3::zeros(), Vector3::zeros()),
-            jump,
-        ));
+        let obs = quiet_at_rest(jump);
         // the load moves 1 m/s in x over the sample (a strike), the quadrotor 0.1 m/s
         let (pl, pq) = (Vector3::new(0.01, 0.0, 0.0), Vector3::new(0.001, 0.0, 0.0));
         let next = obs.advance(h, (pl, pq), f, jump);
@@ -377,13 +373,7 @@ mod tests {
     #[test]
     fn the_jump_reported_is_what_the_jump_gain_added_over_the_filters_own() {
         let (h, f, jump) = (0.01, 15.0, 0.003);
-        let p0 = Vector3::zeros();
-        let obs = quiet(VelocityObserver::start(
-            0.0,
-            (p0, p0),
-            (Vector3::zeros(), Vector3::zeros()),
-            jump,
-        ));
+        let obs = quiet_at_rest(jump);
         let (pl, pq) = (
             Vector3::new(0.01, -0.004, 0.0),
             Vector3::new(0.001, 0.0, 0.0),

@@ -59,15 +59,21 @@ def package(*args):
                           capture_output=True, text=True)
 
 
-def test_an_fmu_with_two_platform_folders_validates_and_fmpy_loads_this_hosts(tmp_path):
+def controller_library_and_stand_in(tmp_path, fmus, folder):
+    """The controller FMU's Linux library, taken out of `fmus`' FMU (its platform folder
+    `folder`), and a second platform's binary: a stand-in file (this machine builds Linux x86-64
+    only)."""
     lib = tmp_path / "lib"
-    with zipfile.ZipFile(FMUS["QslsUdeController"]) as z:
+    with zipfile.ZipFile(fmus["QslsUdeController"]) as z:
         z.extractall(lib)
-    so = lib / "binaries/linux64/QslsUdeController.so"
-    two = tmp_path / "two.fmu"
-    # a second platform's binary: here a stand-in file (this machine builds Linux x86-64 only)
     other = tmp_path / "stand-in.dylib"
     other.write_bytes(b"not a real macOS library")
+    return lib / "binaries" / folder / "QslsUdeController.so", other
+
+
+def test_an_fmu_with_two_platform_folders_validates_and_fmpy_loads_this_hosts(tmp_path):
+    so, other = controller_library_and_stand_in(tmp_path, FMUS, "linux64")
+    two = tmp_path / "two.fmu"
     out = package(two, "--add-binary", "x86_64-unknown-linux-gnu.2.17", so,
                   "--add-binary", "x86_64-apple-darwin", other)
     assert out.returncode == 0, out.stderr
@@ -119,13 +125,8 @@ def test_the_fmi3_fmus_linux_library_has_the_same_glibc_2_17_floor(name, tmp_pat
 
 
 def test_an_fmi3_fmu_takes_other_platforms_under_fmi3s_folder_names(tmp_path):
-    lib = tmp_path / "lib"
-    with zipfile.ZipFile(FMUS3["QslsUdeController"]) as z:
-        z.extractall(lib)
-    so = lib / "binaries/x86_64-linux/QslsUdeController.so"
+    so, other = controller_library_and_stand_in(tmp_path, FMUS3, "x86_64-linux")
     two = tmp_path / "two-fmi3.fmu"
-    other = tmp_path / "stand-in.dylib"
-    other.write_bytes(b"not a real macOS library")
     out = package(two, "--fmi3", "--add-binary", "x86_64-unknown-linux-gnu.2.17", so,
                   "--add-binary", "aarch64-apple-darwin", other)
     assert out.returncode == 0, out.stderr
