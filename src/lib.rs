@@ -11,6 +11,8 @@
 //! - [`plot`]: PNG plots of a run; [`validate`]: the paper's scenarios, checked, with a report.
 //! - [`stability`]: the sampled closed loop linearised about a hover (`qsls stability`).
 //! - [`sweep`]: many runs of one scenario with random seeds and parameters.
+//! - [`batch`]: the parallel runner under sweeps and validation, whose journal an interrupt does
+//!   not erase.
 //!
 //! The control law itself lives in the `controller` crate. Cargo features: `output`, `plot` and
 //! `validate` come with `app` (the command line), `sweep` with `sweep`; the rest is the
@@ -18,6 +20,8 @@
 
 #[cfg(feature = "app")]
 pub mod animate;
+#[cfg(feature = "sweep")]
+pub mod batch;
 pub mod columns;
 pub mod disturbance;
 #[cfg(feature = "app")]

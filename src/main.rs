@@ -93,6 +93,10 @@ enum Cmd {
         /// `controller.options.attitude_prediction=off`.
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
+        /// Go on with an interrupted realism study: keep the draws DIR/realism-draws.jsonl holds
+        /// and fly only the rest (the scenarios and the study's cases are flown again).
+        #[arg(long)]
+        resume: bool,
     },
     /// Many runs of one scenario with random disturbance seeds and parameters drawn uniformly in
     /// ranges, in parallel; writes DIR/sweep.json and DIR/histogram.png, prints the statistics.
@@ -121,6 +125,11 @@ enum Cmd {
         /// JOB_COMPLETION_INDEX and QSLS_SHARD_COUNT (a Kubernetes Indexed Job).
         #[arg(long)]
         shard_from_env: bool,
+        /// Go on with a sweep that was interrupted (SIGINT, SIGTERM, a kill): fly only the runs
+        /// its journal (DIR/runs.jsonl, DIR/sweep-shard-K-of-N.runs.jsonl) does not hold. With
+        /// no journal in DIR it is an ordinary sweep, so a re-submitted job may always pass it.
+        #[arg(long)]
+        resume: bool,
     },
     /// Merge the shards of a sharded sweep (every DIR/sweep-shard-*.json) into the sweep.json
     /// and histogram.png the unsharded sweep writes. Refuses shards of different sweeps, a
@@ -241,6 +250,7 @@ fn main() -> ExitCode {
             realism_runs,
             realism_seed,
             sets,
+            resume,
         } => {
             let options = qsls::validate::Options {
                 compare,
@@ -250,6 +260,7 @@ fn main() -> ExitCode {
                 realism_runs: realism_study.then_some(realism_runs),
                 realism_seed,
                 sets,
+                resume,
             };
             validate(&out, fly, &options)
         }
@@ -263,6 +274,7 @@ fn main() -> ExitCode {
             out,
             shard,
             shard_from_env,
+            resume,
         } => {
             let shard = if shard_from_env {
                 match qsls::sweep::Shard::from_env() {
@@ -275,7 +287,9 @@ fn main() -> ExitCode {
             } else {
                 shard
             };
-            sweep(&scenario, runs, &varies, fly, &sets, seed, out, shard)
+            sweep(
+                &scenario, runs, &varies, fly, &sets, seed, out, shard, resume,
+            )
         }
         Cmd::SweepMerge { dirs, out } => sweep_merge(&dirs, out),
         Cmd::Plot { dir } => plot(&dir),
@@ -359,8 +373,15 @@ fn list() -> Outcome {
 }
 
 fn validate(out: &Path, fly: Fly, options: &qsls::validate::Options) -> Outcome {
-    let report =
-        qsls::validate::validate(out, &fly.overrides(), options).map_err(Failure::other)?;
+    stop_on_signals()?;
+    let report = match qsls::validate::validate(out, &fly.overrides(), options) {
+        Ok(r) => r,
+        Err(e @ qsls::validate::ValidateError::Interrupted { .. }) => {
+            eprintln!("{e}\ngo on with: {}", resume_command());
+            return Ok(ExitCode::from(INTERRUPTED));
+        }
+        Err(e) => return Err(Failure::other(e)),
+    };
     say(&qsls::validate::table(&report))?;
     let realism = qsls::report::realism_tables(&report);
     if !realism.is_empty() {
@@ -378,6 +399,45 @@ fn validate(out: &Path, fly: Fly, options: &qsls::validate::Options) -> Outcome 
     })
 }
 
+/// Exit code of a command a stop (SIGINT, SIGTERM) ended early, its finished runs kept.
+const INTERRUPTED: u8 = 130;
+
+/// On SIGINT, SIGTERM or SIGHUP: start no new run (the runs flying finish and are kept); on a
+/// second one, exit at once (the journal already holds every finished run).
+fn stop_on_signals() -> Result<(), Failure> {
+    ctrlc::set_handler(|| {
+        if qsls::batch::stop_requested() {
+            eprintln!("\nsecond interrupt: exiting now (the finished runs are kept)");
+            std::process::exit(INTERRUPTED as i32);
+        }
+        eprintln!(
+            "\ninterrupt: finishing the runs in flight, starting no new one (again to exit now)"
+        );
+        qsls::batch::request_stop();
+    })
+    .map_err(|e| Failure::other(format!("cannot install the signal handler: {e}")))
+}
+
+/// The command line that goes on with an interrupted command: this one, with `--resume`.
+fn resume_command() -> String {
+    let mut args: Vec<String> = std::env::args().collect();
+    if !args.iter().any(|a| a == "--resume") {
+        args.push("--resume".into());
+    }
+    args.iter()
+        .map(|a| {
+            if a.chars()
+                .all(|c| c.is_ascii_alphanumeric() || "-_./=,:+".contains(c))
+            {
+                a.clone()
+            } else {
+                format!("'{}'", a.replace('\'', "'\\''"))
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
 #[allow(clippy::too_many_arguments)]
 fn sweep(
     which: &str,
@@ -388,6 +448,7 @@ fn sweep(
     seed: u64,
     out: Option<PathBuf>,
     shard: Option<qsls::sweep::Shard>,
+    resume: bool,
 ) -> Outcome {
     let dir = out.unwrap_or_else(|| PathBuf::from("out").join(format!("sweep-{which}")));
     let overrides = fly.overrides();
@@ -399,17 +460,52 @@ fn sweep(
         overrides: &overrides,
         seed,
     };
+    if resume && !qsls::sweep::journal_path(&dir, shard).exists() {
+        let identity = spec.identity().map_err(Failure::bad)?;
+        if let Some(done) = qsls::sweep::finished_file(&dir, shard, &identity) {
+            say(&format!(
+                "complete already: {} (nothing to resume)\n",
+                done.display()
+            ))?;
+            return Ok(ExitCode::SUCCESS);
+        }
+    }
+    let journal = spec
+        .open_journal(&dir, shard, resume)
+        .map_err(Failure::bad)?;
+    let kept = journal.found().len();
+    if kept > 0 {
+        say(&format!(
+            "resuming: {kept} runs kept from {}\n",
+            journal.path().display()
+        ))?;
+    }
+    stop_on_signals()?;
     let bar = qsls::plot::progress_bar(
-        spec.indices(shard).len(),
+        spec.indices(shard).len() - kept,
         true,
         "{bar:40} {pos}/{len} runs [{elapsed} < {eta}]",
     )
     .map_err(Failure::other)?;
     let on_run = || bar.inc(1);
+    let flown = spec.fly(shard, Some(&journal), &on_run);
+    bar.finish_and_clear();
+    let (identity, timing, runs) = match flown.map_err(Failure::bad)? {
+        qsls::sweep::Flown::Complete {
+            identity,
+            timing,
+            runs,
+        } => (identity, timing, runs),
+        qsls::sweep::Flown::Interrupted { done, total } => {
+            eprintln!(
+                "interrupted: {done} of {total} runs done, kept in {}\ngo on with: {}",
+                journal.path().display(),
+                resume_command()
+            );
+            return Ok(ExitCode::from(INTERRUPTED));
+        }
+    };
     if let Some(shard) = shard {
-        let ran = spec.run_runs(Some(shard), &on_run);
-        bar.finish_and_clear();
-        let (identity, timing, runs) = ran.map_err(Failure::bad)?;
         let n = runs.len();
         let path = qsls::sweep::write_shard(
             &dir,
@@ -421,6 +517,7 @@ fn sweep(
             },
         )
         .map_err(Failure::other)?;
+        journal.finish().map_err(Failure::other)?;
         say(&format!(
             "shard {} of {}: {n} runs -> {}\n",
             shard.index,
@@ -429,10 +526,14 @@ fn sweep(
         ))?;
         return Ok(ExitCode::SUCCESS);
     }
-    let ran = spec.sweep(&on_run);
-    bar.finish_and_clear();
-    let s = ran.map_err(Failure::bad)?;
+    let s = qsls::sweep::Sweep {
+        stats: qsls::sweep::stats(&runs),
+        identity,
+        timing,
+        runs,
+    };
     write_sweep(&dir, &s)?;
+    journal.finish().map_err(Failure::other)?;
     say(&qsls::sweep::summary_table(&s))?;
     say(&format!(
         "-> {0}/sweep.json, {0}/histogram.png\n",

@@ -9,7 +9,6 @@ use crate::scenario::{self, Overrides, Scenario};
 use crate::validate::{Check, metric, scenario_names};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use rayon::prelude::*;
 use std::path::Path;
 
 /// The Monte-Carlo's percentiles of one experiment's metric [m], over the runs that flew.
@@ -39,14 +38,52 @@ pub struct StudyRow {
 }
 
 /// One Monte-Carlo draw and how it flew (`DIR/NAME/realism-draws.json`).
-#[derive(Clone, Debug, serde::Serialize)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Draw {
     pub realism: Realism,
     pub drag_quad_kg_m: f64,
     pub drag_load_kg_m: f64,
     pub diverged: bool,
-    /// The scenario's metric [m] (NaN where diverged).
+    /// The scenario's metric [m] (NaN where diverged; JSON `null`).
+    #[serde(deserialize_with = "crate::sweep::nan_if_null")]
     pub metric: f64,
+}
+
+/// The journal of the study's draws (see [`crate::batch`]): `DIR/realism-draws.jsonl`, each
+/// draw's line as it ends, removed when the study is written.
+pub const JOURNAL: &str = "realism-draws.jsonl";
+
+/// The first line of the draws' journal: what must match for `--resume` to go on with it.
+#[derive(serde::Serialize)]
+struct JournalHeader<'a> {
+    experiments: &'a [&'a str],
+    runs: usize,
+    seed: u64,
+    sets: &'a [String],
+    /// FNV-1a of the drawn scenarios as JSON: any other draw (another build's lab ranges,
+    /// another `--plant`) is another study.
+    scenarios_fnv1a: String,
+}
+
+/// 64-bit FNV-1a of `bytes`, as hex (a stable digest: the same on every build and machine).
+fn fnv1a(bytes: &[u8]) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in bytes {
+        h ^= *b as u64;
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    format!("{h:016x}")
+}
+
+/// How the study ended.
+pub enum Studied {
+    Complete(Vec<StudyRow>),
+    /// A stop was asked for: `done` of `total` draws are finished and in the journal.
+    Interrupted {
+        done: usize,
+        total: usize,
+        journal: std::path::PathBuf,
+    },
 }
 
 impl Draw {
@@ -143,14 +180,13 @@ fn percentile(sorted: &[f64], p: f64) -> f64 {
     sorted[i] + (sorted[j] - sorted[i]) * f
 }
 
-enum Job {
-    Case(usize),
-    Draw,
-}
-
 /// Fly the study for every `exp-*` scenario (`only`: a subset) with `sets` applied, `runs`
 /// Monte-Carlo draws each from `seed`; write each experiment's bar chart into
-/// `out/<scenario>/realism.png`.
+/// `out/<scenario>/realism.png`. Each draw's result reaches `out/realism-draws.jsonl` as it ends;
+/// with `resume` the draws an interrupted study left there are kept and not flown again (the
+/// cases are few and flown again). Starts no new run once a stop was asked for
+/// ([`crate::batch::request_stop`]).
+#[allow(clippy::too_many_arguments)]
 pub fn study(
     out: &Path,
     overrides: &Overrides,
@@ -159,26 +195,29 @@ pub fn study(
     runs: usize,
     seed: u64,
     progress: bool,
-) -> Result<Vec<StudyRow>, String> {
+    resume: bool,
+) -> Result<Studied, String> {
     let names: Vec<&str> = scenario_names()
         .into_iter()
         .filter(|n| n.starts_with("exp-"))
         .filter(|n| only.is_empty() || only.iter().any(|o| o == n))
         .collect();
     let lab = Realism::lab();
-    let mut jobs: Vec<(usize, Job, Scenario)> = Vec::new();
+    // the cases (k, i, scenario) and the draws (k, scenario), planned before anything flies
+    let mut cases: Vec<(usize, usize, Scenario)> = Vec::new();
+    let mut planned: Vec<(usize, Scenario)> = Vec::new();
     for (k, name) in names.iter().enumerate() {
         let base = scenario::load_with(name, sets, overrides).map_err(|e| e.to_string())?;
-        let mut cases = vec![Realism {
+        let mut realisms = vec![Realism {
             seed: lab.seed,
             ..Realism::default()
         }];
-        cases.extend(Effect::ALL.iter().map(|e| Realism::only(*e, &lab)));
-        cases.push(lab.clone());
-        for (i, r) in cases.into_iter().enumerate() {
+        realisms.extend(Effect::ALL.iter().map(|e| Realism::only(*e, &lab)));
+        realisms.push(lab.clone());
+        for (i, r) in realisms.into_iter().enumerate() {
             let mut s = base.clone();
             s.realism = r;
-            jobs.push((k, Job::Case(i), s));
+            cases.push((k, i, s));
         }
         // the draws, in order, before anything flies: reproducible from the seed
         let mut rng = ChaCha8Rng::seed_from_u64(seed.wrapping_add(1_000_003 * k as u64));
@@ -191,35 +230,114 @@ pub fn study(
             s.disturbance.drag_load_kg_m = load;
             s.disturbance.seed = rng.random();
             s.sensing.seed = rng.random();
-            jobs.push((k, Job::Draw, s));
+            planned.push((k, s));
         }
     }
+    let journal = if runs > 0 {
+        let drawn: Vec<&Scenario> = planned.iter().map(|(_, s)| s).collect();
+        let json = serde_json::to_vec(&drawn).map_err(|e| e.to_string())?;
+        let header = JournalHeader {
+            experiments: &names,
+            runs,
+            seed,
+            sets,
+            scenarios_fnv1a: fnv1a(&json),
+        };
+        Some(
+            crate::batch::Journal::<Draw>::open(&out.join(JOURNAL), &header, resume)
+                .map_err(|e| e.to_string())?,
+        )
+    } else {
+        None
+    };
+    let todo = cases.len() + crate::batch::remaining(planned.len(), journal.as_ref());
     let bar = crate::plot::progress_bar(
-        jobs.len(),
+        todo,
         progress,
         "{bar:40} {pos}/{len} realism runs [{elapsed} < {eta}]",
     )?;
-    let flown: Vec<Result<(usize, Job, Scenario, Summary, Vec<Check>), String>> = jobs
-        .into_par_iter()
-        .map(|(k, job, s)| {
+    let on_done = || bar.inc(1);
+    let last_case = Effect::ALL.len() + 1;
+    let flown_cases = crate::batch::run_plain(
+        &cases,
+        |(_, i, s)| -> Result<FlownCase, String> {
             let run = s.run().map_err(|e| format!("{}: {e}", s.name))?;
-            let checks = match job {
-                Job::Case(i) if i == Effect::ALL.len() + 1 => crate::validate::checks(&s, &run),
-                _ => Vec::new(),
+            let checks = if *i == last_case {
+                crate::validate::checks(s, &run)
+            } else {
+                Vec::new()
             };
-            bar.inc(1);
-            Ok((k, job, s, run.summary, checks))
+            Ok(FlownCase {
+                summary: run.summary,
+                checks,
+            })
+        },
+        &on_done,
+    );
+    let fly_draw = |(_, s): &(usize, Scenario)| -> Result<Draw, Failed> {
+        let summary = s
+            .run()
+            .map_err(|e| Failed(format!("{}: {e}", s.name)))?
+            .summary;
+        let value = if summary.diverged {
+            f64::NAN
+        } else {
+            match &s.paper {
+                Some(p) => metric(&summary, &p.metric).unwrap_or(f64::NAN),
+                None => summary.mean_load_error_m,
+            }
+        };
+        Ok(Draw {
+            realism: s.realism.clone(),
+            drag_quad_kg_m: s.disturbance.drag_quad_kg_m,
+            drag_load_kg_m: s.disturbance.drag_load_kg_m,
+            diverged: summary.diverged,
+            metric: value,
         })
-        .collect();
+    };
+    // the draws only once the cases have all flown (a stop asked for during the cases flies
+    // no draw)
+    let flown_draws = match (&flown_cases, &journal) {
+        (Ok(crate::batch::Outcome::Complete(_)), Some(j)) => {
+            Some(crate::batch::run(&planned, j, fly_draw, &on_done).map_err(|e| e.0))
+        }
+        (Ok(crate::batch::Outcome::Complete(_)), None) => {
+            Some(Ok(crate::batch::Outcome::Complete(Vec::new())))
+        }
+        _ => None,
+    };
     bar.finish_and_clear();
+    let interrupted = |journal: &Option<crate::batch::Journal<Draw>>, done: usize| {
+        Ok(Studied::Interrupted {
+            done,
+            total: planned.len(),
+            journal: journal
+                .as_ref()
+                .map_or_else(|| out.join(JOURNAL), |j| j.path().to_path_buf()),
+        })
+    };
+    let flown_cases = match flown_cases? {
+        crate::batch::Outcome::Complete(c) => c,
+        crate::batch::Outcome::Interrupted { .. } => {
+            return interrupted(&journal, journal.as_ref().map_or(0, |j| j.found().len()));
+        }
+    };
+    let flown_draws = match flown_draws.expect("flown once the cases are complete")? {
+        crate::batch::Outcome::Complete(d) => d,
+        crate::batch::Outcome::Interrupted { done, .. } => {
+            return interrupted(&journal, done.len());
+        }
+    };
     let mut rows: Vec<StudyRow> = Vec::new();
     let mut draws: Vec<Vec<Draw>> = vec![Vec::new(); names.len()];
     let labels = case_names();
-    for r in flown {
-        let (k, job, s, summary, checks) = r?;
+    for ((k, i, s), case) in cases.into_iter().zip(flown_cases) {
         if rows.len() <= k {
-            rows.resize_with(k + 1, || StudyRow {
-                scenario: s.clone(),
+            rows.push(StudyRow {
+                scenario: Scenario {
+                    realism: Realism::default(),
+                    ..s
+                },
                 cases: Vec::new(),
                 lab_checks: Vec::new(),
                 band: None,
@@ -227,35 +345,13 @@ pub fn study(
                 failure_split: Vec::new(),
             });
         }
-        match job {
-            Job::Case(i) => {
-                rows[k].scenario = Scenario {
-                    realism: Realism::default(),
-                    ..s
-                };
-                rows[k].cases.push((labels[i].clone(), summary));
-                if !checks.is_empty() {
-                    rows[k].lab_checks = checks;
-                }
-            }
-            Job::Draw => {
-                let value = if summary.diverged {
-                    f64::NAN
-                } else {
-                    match &s.paper {
-                        Some(p) => metric(&summary, &p.metric).unwrap_or(f64::NAN),
-                        None => summary.mean_load_error_m,
-                    }
-                };
-                draws[k].push(Draw {
-                    realism: s.realism.clone(),
-                    drag_quad_kg_m: s.disturbance.drag_quad_kg_m,
-                    drag_load_kg_m: s.disturbance.drag_load_kg_m,
-                    diverged: summary.diverged,
-                    metric: value,
-                })
-            }
+        rows[k].cases.push((labels[i].clone(), case.summary));
+        if i == last_case {
+            rows[k].lab_checks = case.checks;
         }
+    }
+    for ((k, _), d) in planned.iter().zip(flown_draws) {
+        draws[*k].push(d);
     }
     for (row, draws) in rows.iter_mut().zip(draws) {
         if runs > 0 {
@@ -302,7 +398,25 @@ pub fn study(
             &values,
         )?;
     }
-    Ok(rows)
+    if let Some(j) = journal {
+        j.finish().map_err(|e| e.to_string())?;
+    }
+    Ok(Studied::Complete(rows))
+}
+
+/// Why a draw did not fly, or its result could not be kept.
+struct Failed(String);
+
+impl From<crate::batch::JournalError> for Failed {
+    fn from(e: crate::batch::JournalError) -> Self {
+        Failed(e.to_string())
+    }
+}
+
+/// A case of the study, flown.
+struct FlownCase {
+    summary: Summary,
+    checks: Vec<Check>,
 }
 
 #[cfg(test)]

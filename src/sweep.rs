@@ -6,7 +6,6 @@ use crate::scenario::{self, Overrides, ScenarioError};
 use controller::Choice;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -40,6 +39,11 @@ pub enum SweepError {
     /// Shards that do not make one sweep: of different sweeps, missing, twice, too few runs.
     #[error("{0}")]
     Shards(String),
+    #[error(transparent)]
+    Journal(#[from] crate::batch::JournalError),
+    /// A stop was asked for (SIGINT, SIGTERM) before every run was flown.
+    #[error("interrupted: {done} of {total} runs done")]
+    Interrupted { done: usize, total: usize },
 }
 
 fn io(what: &'static str, path: &Path) -> impl FnOnce(std::io::Error) -> SweepError {
@@ -106,7 +110,7 @@ pub struct SweepRun {
 
 /// A float that JSON holds as `null` when it is not finite (serde_json writes NaN and ±∞ so),
 /// read back as NaN: a shard with a diverged run must merge.
-fn nan_if_null<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+pub(crate) fn nan_if_null<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
 }
 
@@ -126,9 +130,10 @@ pub struct SweepStats {
 /// How long it took (not part of the results).
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct SweepTiming {
-    /// Wall time [s]: of this process, or, merged, the sum over the shards.
+    /// Wall time [s]: of this process (of a resumed sweep: the part it flew), or, merged, the
+    /// sum over the shards.
     pub wall_time_s: f64,
-    /// Runs per second of wall time.
+    /// Runs per second of wall time (the runs this process flew).
     pub runs_per_second: f64,
 }
 
@@ -289,19 +294,89 @@ pub struct SweepSpec<'a> {
     pub seed: u64,
 }
 
+/// The first line of a sweep's journal (`runs.jsonl`, or `sweep-shard-K-of-N.runs.jsonl`):
+/// what must match for `--resume` to go on with it.
+#[derive(Serialize)]
+struct JournalHeader<'a> {
+    sweep: &'a SweepIdentity,
+    shard: Option<Shard>,
+}
+
+/// The journal file of a sweep (or of one shard) in `dir`: each finished run's line, kept until
+/// the sweep's own file is written (see [`crate::batch`]).
+pub fn journal_path(dir: &Path, shard: Option<Shard>) -> std::path::PathBuf {
+    match shard {
+        None => dir.join("runs.jsonl"),
+        Some(s) => dir.join(s.file_name().replace(".json", ".runs.jsonl")),
+    }
+}
+
+/// The file a finished sweep (or shard) leaves in `dir`, if it is there and of the sweep
+/// `identity` describes: `--resume` of a sweep already complete flies nothing.
+pub fn finished_file(
+    dir: &Path,
+    shard: Option<Shard>,
+    identity: &SweepIdentity,
+) -> Option<std::path::PathBuf> {
+    let path = match shard {
+        None => dir.join("sweep.json"),
+        Some(s) => dir.join(s.file_name()),
+    };
+    let text = std::fs::read_to_string(&path).ok()?;
+    // (sweep.json holds `runs` twice, the count and the list, as flattened: read around it)
+    #[derive(Deserialize)]
+    struct Head {
+        scenario: String,
+        controller: String,
+        plant: String,
+        seed: u64,
+        varies: Vec<Vary>,
+        sets: Vec<String>,
+        stats: Count,
+    }
+    #[derive(Deserialize)]
+    struct Count {
+        runs: usize,
+    }
+    let same = match shard {
+        None => serde_json::from_str::<Head>(&text).is_ok_and(|h| {
+            &SweepIdentity {
+                scenario: h.scenario,
+                controller: h.controller,
+                plant: h.plant,
+                seed: h.seed,
+                runs: h.stats.runs,
+                varies: h.varies,
+                sets: h.sets,
+            } == identity
+        }),
+        Some(k) => serde_json::from_str::<SweepShard>(&text)
+            .is_ok_and(|s| &s.sweep == identity && s.shard == k),
+    };
+    same.then_some(path)
+}
+
+/// How a journaled sweep (or shard) ended.
+pub enum Flown {
+    /// Every run, in index order, and this process's timing.
+    Complete {
+        identity: SweepIdentity,
+        timing: SweepTiming,
+        runs: Vec<SweepRun>,
+    },
+    /// A stop was asked for ([`crate::batch::request_stop`]): `done` of `total` runs are
+    /// finished and in the journal.
+    Interrupted { done: usize, total: usize },
+}
+
 impl SweepSpec<'_> {
-    /// Run the sweep's runs (all of them, or the shard's), in parallel. An error for a bad
-    /// scenario, key or value, or `runs = 0`.
-    pub fn run_runs(
-        &self,
-        shard: Option<Shard>,
-        on_run: OnRun,
-    ) -> Result<(SweepIdentity, SweepTiming, Vec<SweepRun>), SweepError> {
+    /// What this sweep is (checks the scenario, the `--set`s and `runs`).
+    pub fn identity(&self) -> Result<SweepIdentity, SweepError> {
         if self.runs == 0 {
             return Err(SweepError::NoRuns);
         }
         let base = scenario::load_with(self.scenario, self.sets, self.overrides)?;
-        let identity = SweepIdentity {
+        Ok(SweepIdentity {
             scenario: self.scenario.to_string(),
             controller: base.controller.kind.name().to_string(),
             plant: base.plant.kind.name().to_string(),
@@ -309,24 +384,80 @@ impl SweepSpec<'_> {
             runs: self.runs,
             varies: self.varies.to_vec(),
             sets: self.sets.to_vec(),
+        })
+    }
+
+    /// Open the journal of this sweep (or shard) in `dir`: new, or with `resume` the one an
+    /// interrupted run left (refused if it is another sweep's); without `resume` an
+    /// interrupted run's journal is refused rather than lost.
+    pub fn open_journal(
+        &self,
+        dir: &Path,
+        shard: Option<Shard>,
+        resume: bool,
+    ) -> Result<crate::batch::Journal<SweepRun>, SweepError> {
+        let identity = self.identity()?;
+        let header = JournalHeader {
+            sweep: &identity,
+            shard,
         };
+        Ok(crate::batch::Journal::open(
+            &journal_path(dir, shard),
+            &header,
+            resume,
+        )?)
+    }
+
+    /// Fly the sweep's runs (all of them, or the shard's) in parallel, those the `journal`
+    /// holds excepted, each recorded in it as it ends. Starts no new run once a stop was asked
+    /// for. An error for a bad scenario, key or value, or `runs = 0`.
+    pub fn fly(
+        &self,
+        shard: Option<Shard>,
+        journal: Option<&crate::batch::Journal<SweepRun>>,
+        on_run: OnRun,
+    ) -> Result<Flown, SweepError> {
+        let identity = self.identity()?;
         let indices = self.indices(shard);
         let start = std::time::Instant::now();
-        let results: Vec<Result<SweepRun, SweepError>> = indices
-            .into_par_iter()
-            .map(|i| {
-                let r = self.one_run(i);
-                on_run();
-                r
-            })
-            .collect();
-        let out: Vec<SweepRun> = results.into_iter().collect::<Result<_, _>>()?;
-        let wall = start.elapsed().as_secs_f64();
-        let timing = SweepTiming {
-            wall_time_s: wall,
-            runs_per_second: out.len() as f64 / wall,
+        let flown_before = journal.map_or(0, |j| j.found().len());
+        // the journal is keyed by the position in `indices` (the shard's own numbering)
+        let outcome = match journal {
+            Some(j) => crate::batch::run(&indices, j, |&i| self.one_run(i), on_run)?,
+            None => crate::batch::run_plain(&indices, |&i| self.one_run(i), on_run)?,
         };
-        Ok((identity, timing, out))
+        let wall = start.elapsed().as_secs_f64();
+        Ok(match outcome {
+            crate::batch::Outcome::Complete(runs) => Flown::Complete {
+                identity,
+                timing: SweepTiming {
+                    wall_time_s: wall,
+                    runs_per_second: (runs.len() - flown_before) as f64 / wall,
+                },
+                runs,
+            },
+            crate::batch::Outcome::Interrupted { done, total } => Flown::Interrupted {
+                done: done.len(),
+                total,
+            },
+        })
+    }
+
+    /// Run the sweep's runs (all of them, or the shard's), in parallel, with no journal. An
+    /// error for a bad scenario, key or value, or `runs = 0`.
+    pub fn run_runs(
+        &self,
+        shard: Option<Shard>,
+        on_run: OnRun,
+    ) -> Result<(SweepIdentity, SweepTiming, Vec<SweepRun>), SweepError> {
+        match self.fly(shard, None, on_run)? {
+            Flown::Complete {
+                identity,
+                timing,
+                runs,
+            } => Ok((identity, timing, runs)),
+            Flown::Interrupted { done, total } => Err(SweepError::Interrupted { done, total }),
+        }
     }
 
     /// The runs a shard (or the whole sweep) holds, by index.

@@ -91,6 +91,25 @@ pub struct Options {
     pub realism_seed: u64,
     /// `--set`s applied to every scenario flown.
     pub sets: Vec<String>,
+    /// Go on with the realism study's draws an interrupted run left in `out/realism-draws.jsonl`
+    /// (`--resume`; the rest is flown again).
+    pub resume: bool,
+}
+
+/// Why `qsls validate` did not write its report.
+#[derive(Debug, thiserror::Error)]
+pub enum ValidateError {
+    #[error("{0}")]
+    Failed(String),
+    /// A stop was asked for (SIGINT, SIGTERM): `kept` says what reached the disk.
+    #[error("interrupted {during}: {kept}")]
+    Interrupted { during: String, kept: String },
+}
+
+impl From<String> for ValidateError {
+    fn from(e: String) -> Self {
+        ValidateError::Failed(e)
+    }
 }
 
 /// The default law's options that `--compare` turns back one at a time: the column's name and
@@ -343,13 +362,17 @@ pub fn scenario_names() -> Vec<&'static str> {
 /// Run everything, write `out/<scenario>/…`, `out/report.md` and `out/report.html`.
 /// `overrides` (`--plant`, `--controller`) apply to every scenario; `options.compare` adds a
 /// run per baseline ([`LawKind::baselines`]) and per variant ([`VARIANTS`]).
-pub fn validate(out: &Path, overrides: &Overrides, options: &Options) -> Result<Report, String> {
+pub fn validate(
+    out: &Path,
+    overrides: &Overrides,
+    options: &Options,
+) -> Result<Report, ValidateError> {
     let all = scenario_names();
     if let Some(bad) = options.only.iter().find(|n| !all.contains(&n.as_str())) {
-        return Err(format!(
+        return Err(ValidateError::Failed(format!(
             "--only: `{bad}` is not one of the validated scenarios ({})",
             all.join(", ")
-        ));
+        )));
     }
     let compare = options.compare;
     let progress = options.progress;
@@ -387,18 +410,30 @@ pub fn validate(out: &Path, overrides: &Overrides, options: &Options) -> Result<
         progress,
         "{bar:40} {pos}/{len} runs {msg} [{elapsed}]",
     )?;
-    let results: Vec<Result<(Scenario, Role, RunOutput), String>> = jobs
-        .into_par_iter()
-        .map(|(s, role)| {
-            let run = s.run().map_err(|e| e.to_string())?;
-            bar.inc(1);
+    let flown = crate::batch::run_plain(
+        &jobs,
+        |(s, _)| {
+            let run = s.run().map_err(|e| e.to_string());
             bar.set_message(s.name.clone());
-            Ok((s, role, run))
-        })
-        .collect();
+            run
+        },
+        &|| bar.inc(1),
+    );
     bar.finish_and_clear();
-    let results: Vec<(Scenario, Role, RunOutput)> =
-        results.into_iter().collect::<Result<_, _>>()?;
+    let runs = match flown? {
+        crate::batch::Outcome::Complete(runs) => runs,
+        crate::batch::Outcome::Interrupted { done, total } => {
+            return Err(ValidateError::Interrupted {
+                during: format!("flying the scenarios ({} of {total} runs done)", done.len()),
+                kept: "nothing yet (the realism study's draws are kept as they end)".into(),
+            });
+        }
+    };
+    let results: Vec<(Scenario, Role, RunOutput)> = jobs
+        .into_iter()
+        .zip(runs)
+        .map(|((s, role), run)| (s, role, run))
+        .collect();
     // the disturbance-free runs' estimates go into the main runs' estimates plots
     let free_runs: std::collections::HashMap<String, Table> = results
         .iter()
@@ -458,7 +493,7 @@ pub fn validate(out: &Path, overrides: &Overrides, options: &Options) -> Result<
         render_videos(out, &mut rows, progress)?;
     }
     let realism = match options.realism_runs {
-        Some(runs) => crate::realism_study::study(
+        Some(runs) => match crate::realism_study::study(
             out,
             overrides,
             &options.sets,
@@ -466,7 +501,20 @@ pub fn validate(out: &Path, overrides: &Overrides, options: &Options) -> Result<
             runs,
             options.realism_seed,
             progress,
-        )?,
+            options.resume,
+        )? {
+            crate::realism_study::Studied::Complete(rows) => rows,
+            crate::realism_study::Studied::Interrupted {
+                done,
+                total,
+                journal,
+            } => {
+                return Err(ValidateError::Interrupted {
+                    during: "flying the realism study".into(),
+                    kept: format!("{done} of {total} draws, in {}", journal.display()),
+                });
+            }
+        },
         None => Vec::new(),
     };
     let report = Report { rows, realism };
@@ -474,7 +522,8 @@ pub fn validate(out: &Path, overrides: &Overrides, options: &Options) -> Result<
         ("report.md", crate::report::markdown(&report)),
         ("report.html", crate::report::html(&report)),
     ] {
-        std::fs::write(out.join(file), text).map_err(|e| format!("cannot write {file}: {e}"))?;
+        std::fs::write(out.join(file), text)
+            .map_err(|e| ValidateError::Failed(format!("cannot write {file}: {e}")))?;
     }
     Ok(report)
 }

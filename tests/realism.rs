@@ -140,8 +140,21 @@ fn the_monte_carlo_is_reproducible_from_its_seed() {
         ..Default::default()
     };
     let only = vec!["exp-tether-offset".to_string()];
-    let study =
-        |seed| qsls::realism_study::study(&dir, &overrides, &[], &only, 3, seed, false).unwrap();
+    let study = |seed| match qsls::realism_study::study(
+        &dir,
+        &overrides,
+        &[],
+        &only,
+        3,
+        seed,
+        false,
+        false,
+    )
+    .unwrap()
+    {
+        qsls::realism_study::Studied::Complete(rows) => rows,
+        qsls::realism_study::Studied::Interrupted { .. } => panic!("no stop was asked for"),
+    };
     let (a, b, c) = (study(7), study(7), study(8));
     let band = |x: &Vec<qsls::realism_study::StudyRow>| {
         let b = x[0].band.clone().unwrap();

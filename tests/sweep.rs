@@ -278,3 +278,200 @@ fn the_shard_comes_from_slurm_or_kubernetes_job_array_variables() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--runs must be at least 1"));
 }
+
+/// Start `qsls ARGS`, send it SIGTERM (as Slurm does before it preempts a job) once `journal`
+/// holds `lines` result lines, and wait: its exit code, stdout and stderr.
+fn interrupted(args: &[&str], journal: &std::path::Path, lines: usize) -> (Option<i32>, String) {
+    use std::io::Read;
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_qsls"))
+        .args(args)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = std::time::Instant::now();
+    loop {
+        let n = std::fs::read_to_string(journal).map_or(0, |t| t.lines().count());
+        if n > lines {
+            break; // the header and `lines` results
+        }
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "qsls ended before {lines} runs were in {}: too fast to interrupt",
+            journal.display()
+        );
+        assert!(
+            start.elapsed().as_secs() < 300,
+            "no runs reached the journal"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let killed = std::process::Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let status = child.wait().unwrap();
+    let mut err = String::new();
+    child
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut err)
+        .unwrap();
+    (status.code(), err)
+}
+
+#[test]
+fn a_sweep_stopped_by_sigterm_keeps_its_runs_and_resumed_equals_the_uninterrupted_sweep() {
+    let (dir, whole) = (tmp("sigterm"), tmp("sigterm-whole"));
+    let args = |d: &std::path::Path| -> Vec<String> {
+        [
+            "sweep",
+            "exp-lissajous-0.5",
+            "--runs",
+            "24",
+            "--set",
+            "duration_s=12",
+            "--set",
+            "window_s=[6,12]",
+            "--vary",
+            "plant.model.m_l=0.04..0.07",
+            "--out",
+            d.to_str().unwrap(),
+        ]
+        .map(String::from)
+        .to_vec()
+    };
+    let a = args(&dir);
+    let a: Vec<&str> = a.iter().map(|s| s.as_str()).collect();
+    let journal = dir.join("runs.jsonl");
+    let (code, err) = interrupted(&a, &journal, 3);
+    assert_eq!(code, Some(130), "{err}");
+    assert!(
+        err.contains("interrupted: ") && err.contains("--resume"),
+        "{err}"
+    );
+    assert!(!dir.join("sweep.json").exists());
+    let kept = std::fs::read_to_string(&journal).unwrap().lines().count() - 1;
+    assert!((3..24).contains(&kept), "{kept} runs kept");
+    // without --resume the journal is refused, not overwritten
+    let again = std::process::Command::new(env!("CARGO_BIN_EXE_qsls"))
+        .args(&a)
+        .output()
+        .unwrap();
+    assert_eq!(again.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&again.stderr).contains(&format!("holds {kept} finished runs"))
+    );
+    // resumed: only the rest is flown, and the result is the uninterrupted sweep's
+    let mut r = a.clone();
+    r.push("--resume");
+    let resumed = std::process::Command::new(env!("CARGO_BIN_EXE_qsls"))
+        .args(&r)
+        .output()
+        .unwrap();
+    assert!(
+        resumed.status.success(),
+        "{}",
+        String::from_utf8_lossy(&resumed.stderr)
+    );
+    let said = String::from_utf8_lossy(&resumed.stdout);
+    assert!(
+        said.contains(&format!("resuming: {kept} runs kept")),
+        "{said}"
+    );
+    assert!(
+        !journal.exists(),
+        "the journal goes once sweep.json is written"
+    );
+    let w = args(&whole);
+    let w: Vec<&str> = w.iter().map(|s| s.as_str()).collect();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_qsls"))
+        .args(&w)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let json = |d: &std::path::Path| {
+        let mut v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(d.join("sweep.json")).unwrap()).unwrap();
+        v.as_object_mut().unwrap().remove("timing");
+        v
+    };
+    assert_eq!(
+        json(&dir),
+        json(&whole),
+        "sweep.json equal but for the timing"
+    );
+    // a resume of a complete sweep flies nothing
+    let done = std::process::Command::new(env!("CARGO_BIN_EXE_qsls"))
+        .args(&r)
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&done.stdout).contains("complete already"));
+}
+
+#[test]
+fn a_realism_study_stopped_by_sigterm_keeps_its_draws_and_resumed_writes_the_same_draws() {
+    let (dir, whole) = (tmp("realism-sigterm"), tmp("realism-whole"));
+    let args = |d: &std::path::Path| -> Vec<String> {
+        [
+            "validate",
+            "--only",
+            "exp-tether-offset",
+            "--plant",
+            "rigid",
+            "--realism-study",
+            "--realism-runs",
+            "120",
+            "--out",
+            d.to_str().unwrap(),
+        ]
+        .map(String::from)
+        .to_vec()
+    };
+    let a = args(&dir);
+    let a: Vec<&str> = a.iter().map(|s| s.as_str()).collect();
+    let journal = dir.join("realism-draws.jsonl");
+    let (code, err) = interrupted(&a, &journal, 5);
+    assert_eq!(code, Some(130), "{err}");
+    assert!(
+        err.contains("draws, in") && err.contains("--resume"),
+        "{err}"
+    );
+    let kept = std::fs::read_to_string(&journal).unwrap().lines().count() - 1;
+    assert!((5..120).contains(&kept), "{kept} draws kept");
+    let mut r = a.clone();
+    r.push("--resume");
+    let resumed = std::process::Command::new(env!("CARGO_BIN_EXE_qsls"))
+        .args(&r)
+        .output()
+        .unwrap();
+    assert!(
+        resumed.status.success(),
+        "{}",
+        String::from_utf8_lossy(&resumed.stderr)
+    );
+    assert!(!journal.exists());
+    let w = args(&whole);
+    let w: Vec<&str> = w.iter().map(|s| s.as_str()).collect();
+    assert!(
+        std::process::Command::new(env!("CARGO_BIN_EXE_qsls"))
+            .args(&w)
+            .output()
+            .unwrap()
+            .status
+            .success()
+    );
+    let draws = |d: &std::path::Path| {
+        std::fs::read_to_string(d.join("exp-tether-offset/realism-draws.json")).unwrap()
+    };
+    assert_eq!(
+        draws(&dir),
+        draws(&whole),
+        "realism-draws.json byte for byte"
+    );
+    for d in [dir, whole] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}

@@ -739,6 +739,8 @@ pub fn fmi2GetStringStatus<M: FmuModel>(
 #[macro_export]
 macro_rules! export_fmi2 {
     ($model:ty) => {
+        // the shared tables and descriptions freed when the host unloads the library
+        $crate::free_at_unload!();
         #[unsafe(no_mangle)]
         #[allow(unused_unsafe, non_snake_case, clippy::missing_safety_doc)]
         pub unsafe extern "C" fn fmi2GetTypesPlatform() -> *const ::std::ffi::c_char {

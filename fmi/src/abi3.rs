@@ -664,6 +664,8 @@ macro_rules! export_fmi3 {
             "a Model Exchange function: this FMU is Co-Simulation only");
     };
     ($model:ty) => {
+        // the shared tables and descriptions freed when the host unloads the library
+        $crate::free_at_unload!();
         const _: () = {
             use $crate::abi3::*;
             use ::std::ffi::{c_char, c_double, c_int, c_void};

@@ -109,8 +109,17 @@ pub struct Snapshot<M: FmuModel> {
     pub last_successful_time: f64,
 }
 
+/// Counted for [`crate::unload`]: the library's shared tables are freed at unload only when
+/// no instance is alive.
+impl<M: FmuModel> Drop for Instance<M> {
+    fn drop(&mut self) {
+        crate::unload::instance_ended();
+    }
+}
+
 impl<M: FmuModel> Instance<M> {
     pub fn new(name: &str, sink: LogSink, logging_on: bool) -> Self {
+        crate::unload::instance_made();
         Instance {
             magic: MAGIC,
             name: name.to_string(),

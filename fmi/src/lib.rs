@@ -10,6 +10,7 @@
 //! - [`abi`]: the 34 FMI 2.0 C functions, each guarded, and the macro that exports them.
 //! - [`abi3`]: every FMI 3.0 C function on the same instances, and [`export_fmi3!`].
 //! - [`package`]: zipping a `.fmu`.
+//! - [`unload`]: the tables and descriptions built once, freed when the host unloads the library.
 //! - `host` (feature `host`, for tests and benchmarks): a minimal Rust host that loads a built
 //!   FMU library through its C ABI.
 
@@ -22,4 +23,5 @@ pub mod instance;
 pub mod model;
 pub mod package;
 pub mod snapshot;
+pub mod unload;
 pub mod variables;

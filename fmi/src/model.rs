@@ -27,17 +27,17 @@ pub trait FmuModel: Clone + Sized + 'static {
     type Bind: Copy + 'static;
     /// The model's identity and description (for `modelDescription.xml`).
     fn info() -> &'static ModelInfo;
-    /// The variable table (built once per process).
+    /// The variable table (built once per load of the library).
     fn variables() -> &'static Variables<Self::Bind>;
     /// The description and its GUID, computed once per process from [`FmuModel::info`] and
-    /// [`FmuModel::variables`] (a `OnceLock` of [`Described::new`]: the one static each model
-    /// keeps).
+    /// [`FmuModel::variables`] (an [`crate::unload::UntilUnload`] cell of [`Described::new`]: the
+    /// one static each model keeps, freed when the host unloads the library).
     fn described() -> &'static Described;
     /// The GUID (see [`crate::description::guid_of`]).
     fn guid() -> &'static str {
         &Self::described().guid
     }
-    /// The FMI 3.0 description and its instantiation token (a `OnceLock` of
+    /// The FMI 3.0 description and its instantiation token (an `UntilUnload` cell of
     /// [`Described::new3`]).
     fn described3() -> &'static Described;
     /// The FMI 3.0 instantiation token.

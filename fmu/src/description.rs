@@ -5,7 +5,7 @@
 
 use crate::variables::variables;
 use qsls_fmi::description::{Described, ModelInfo};
-use std::sync::OnceLock;
+use qsls_fmi::unload::UntilUnload;
 
 /// The FMU's model identifier: the binary is `binaries/linux64/QslsUdeController.so`.
 pub const MODEL_IDENTIFIER: &str = "QslsUdeController";
@@ -38,14 +38,14 @@ with its gains <code>geometric.*</code>; the other items are the UDE law's basel
 <li>FMU state can be saved, restored and serialised; <code>fmi2Reset</code> returns the instance to how it was instantiated.</li></ul>\n",
 );
 
-/// The description and GUID, computed once per process (see `FmuModel::described`).
+/// The description and GUID, computed once per load of the library (see `FmuModel::described`).
 pub fn described() -> &'static Described {
-    static DESCRIBED: OnceLock<Described> = OnceLock::new();
+    static DESCRIBED: UntilUnload<Described> = UntilUnload::new();
     DESCRIBED.get_or_init(|| Described::new(info(), &variables().table))
 }
 
-/// The FMI 3.0 description and instantiation token, computed once per process.
+/// The FMI 3.0 description and instantiation token, computed once per load of the library.
 pub fn described3() -> &'static Described {
-    static DESCRIBED3: OnceLock<Described> = OnceLock::new();
+    static DESCRIBED3: UntilUnload<Described> = UntilUnload::new();
     DESCRIBED3.get_or_init(|| Described::new3(info(), &variables().table))
 }

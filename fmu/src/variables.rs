@@ -18,8 +18,8 @@ use controller::{
     Gains, GeometricGains, LawKind, LawOptions, LawSpec, LoadMassSource, ModelParams,
     TrajectoryKind, VelocityEstimate,
 };
+use qsls_fmi::unload::UntilUnload;
 pub use qsls_fmi::variables::{Builder, Causality, EnumType, Kind, UNITS, Variability, Variable};
-use std::sync::OnceLock;
 
 /// Where a parameter's value goes in the [`LawSpec`] the FMU builds its law from.
 #[derive(Clone, Copy)]
@@ -183,9 +183,10 @@ pub struct Index {
 /// The controller FMU's table and its index.
 pub type Variables = qsls_fmi::variables::Indexed<Bind, Index>;
 
-/// The table, built on first use and shared by every instance of the process.
+/// The table, built on first use, shared by every instance of the process and freed when the
+/// host unloads the library (`qsls_fmi::unload`).
 pub fn variables() -> &'static Variables {
-    static VARIABLES: OnceLock<Variables> = OnceLock::new();
+    static VARIABLES: UntilUnload<Variables> = UntilUnload::new();
     VARIABLES.get_or_init(build)
 }
 

@@ -13,8 +13,8 @@ use controller::{Choice, ModelParams};
 use mujoco_plant::{Airframe, Integrator, RateLoopParams};
 use qsls::disturbance::DisturbanceConfig;
 use qsls::plant::config::{InitialConfig, PlantConfig, PlantKind};
+use qsls_fmi::unload::UntilUnload;
 pub use qsls_fmi::variables::{Builder, Causality, Kind, Variability, Variable};
-use std::sync::OnceLock;
 
 /// Everything the plant FMU builds its plant from.
 #[derive(Clone, Debug, PartialEq, Default)]
@@ -156,9 +156,10 @@ pub struct Index {
 /// The plant FMU's table and its index.
 pub type Variables = qsls_fmi::variables::Indexed<Bind, Index>;
 
-/// The table, built on first use and shared by every instance of the process.
+/// The table, built on first use, shared by every instance of the process and freed when the
+/// host unloads the library (`qsls_fmi::unload`).
 pub fn variables() -> &'static Variables {
-    static VARIABLES: OnceLock<Variables> = OnceLock::new();
+    static VARIABLES: UntilUnload<Variables> = UntilUnload::new();
     VARIABLES.get_or_init(build)
 }
 
