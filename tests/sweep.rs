@@ -322,9 +322,69 @@ fn interrupted(args: &[&str], journal: &std::path::Path, lines: usize) -> (Optio
     (status.code(), err)
 }
 
+fn qsls(args: &[String]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_qsls"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+/// What an interrupted-and-resumed command left: its folder, the uninterrupted command's, the
+/// results the journal kept, the resumed command's output.
+struct Resumed {
+    dir: std::path::PathBuf,
+    whole: std::path::PathBuf,
+    kept: usize,
+    resume: Vec<String>,
+    stdout: String,
+}
+
+/// Run `args(dir)`, SIGTERM it once `journal` (in `dir`) holds `lines` results of `total`, check
+/// that it stopped with code 130 saying how to go on and kept its results, resume it, and run
+/// `args(whole)` uninterrupted.
+fn interrupt_and_resume(
+    tag: &str,
+    args: impl Fn(&std::path::Path) -> Vec<String>,
+    journal: &str,
+    lines: usize,
+    total: usize,
+) -> Resumed {
+    let (dir, whole) = (tmp(tag), tmp(&format!("{tag}-whole")));
+    let a = args(&dir);
+    let refs: Vec<&str> = a.iter().map(|s| s.as_str()).collect();
+    let journal = dir.join(journal);
+    let (code, err) = interrupted(&refs, &journal, lines);
+    assert_eq!(code, Some(130), "{err}");
+    assert!(
+        err.contains("interrupted") && err.contains("--resume"),
+        "{err}"
+    );
+    let kept = std::fs::read_to_string(&journal).unwrap().lines().count() - 1;
+    assert!((lines..total).contains(&kept), "{kept} of {total} kept");
+    let mut resume = a.clone();
+    resume.push("--resume".into());
+    let resumed = qsls(&resume);
+    assert!(
+        resumed.status.success(),
+        "{}",
+        String::from_utf8_lossy(&resumed.stderr)
+    );
+    assert!(
+        !journal.exists(),
+        "the journal goes once the results are written"
+    );
+    assert!(qsls(&args(&whole)).status.success());
+    Resumed {
+        dir,
+        whole,
+        kept,
+        resume,
+        stdout: String::from_utf8_lossy(&resumed.stdout).into_owned(),
+    }
+}
+
 #[test]
 fn a_sweep_stopped_by_sigterm_keeps_its_runs_and_resumed_equals_the_uninterrupted_sweep() {
-    let (dir, whole) = (tmp("sigterm"), tmp("sigterm-whole"));
     let args = |d: &std::path::Path| -> Vec<String> {
         [
             "sweep",
@@ -343,55 +403,32 @@ fn a_sweep_stopped_by_sigterm_keeps_its_runs_and_resumed_equals_the_uninterrupte
         .map(String::from)
         .to_vec()
     };
-    let a = args(&dir);
-    let a: Vec<&str> = a.iter().map(|s| s.as_str()).collect();
-    let journal = dir.join("runs.jsonl");
-    let (code, err) = interrupted(&a, &journal, 3);
-    assert_eq!(code, Some(130), "{err}");
-    assert!(
-        err.contains("interrupted: ") && err.contains("--resume"),
-        "{err}"
-    );
-    assert!(!dir.join("sweep.json").exists());
-    let kept = std::fs::read_to_string(&journal).unwrap().lines().count() - 1;
-    assert!((3..24).contains(&kept), "{kept} runs kept");
-    // without --resume the journal is refused, not overwritten
-    let again = std::process::Command::new(env!("CARGO_BIN_EXE_qsls"))
-        .args(&a)
-        .output()
-        .unwrap();
+    // without --resume an interrupted sweep's journal is refused, not overwritten (checked on
+    // a journal an interrupt left, before the resume)
+    let dir = tmp("sigterm-refused");
+    let refs = args(&dir);
+    let refs: Vec<&str> = refs.iter().map(|s| s.as_str()).collect();
+    let (code, _) = interrupted(&refs, &dir.join("runs.jsonl"), 3);
+    assert_eq!(code, Some(130));
+    let kept = std::fs::read_to_string(dir.join("runs.jsonl"))
+        .unwrap()
+        .lines()
+        .count()
+        - 1;
+    let again = qsls(&args(&dir));
     assert_eq!(again.status.code(), Some(2));
     assert!(
         String::from_utf8_lossy(&again.stderr).contains(&format!("holds {kept} finished runs"))
     );
-    // resumed: only the rest is flown, and the result is the uninterrupted sweep's
-    let mut r = a.clone();
-    r.push("--resume");
-    let resumed = std::process::Command::new(env!("CARGO_BIN_EXE_qsls"))
-        .args(&r)
-        .output()
-        .unwrap();
+    assert!(!dir.join("sweep.json").exists());
+
+    let r = interrupt_and_resume("sigterm", args, "runs.jsonl", 3, 24);
     assert!(
-        resumed.status.success(),
+        r.stdout
+            .contains(&format!("resuming: {} runs kept", r.kept)),
         "{}",
-        String::from_utf8_lossy(&resumed.stderr)
+        r.stdout
     );
-    let said = String::from_utf8_lossy(&resumed.stdout);
-    assert!(
-        said.contains(&format!("resuming: {kept} runs kept")),
-        "{said}"
-    );
-    assert!(
-        !journal.exists(),
-        "the journal goes once sweep.json is written"
-    );
-    let w = args(&whole);
-    let w: Vec<&str> = w.iter().map(|s| s.as_str()).collect();
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_qsls"))
-        .args(&w)
-        .output()
-        .unwrap();
-    assert!(out.status.success());
     let json = |d: &std::path::Path| {
         let mut v: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(d.join("sweep.json")).unwrap()).unwrap();
@@ -399,21 +436,17 @@ fn a_sweep_stopped_by_sigterm_keeps_its_runs_and_resumed_equals_the_uninterrupte
         v
     };
     assert_eq!(
-        json(&dir),
-        json(&whole),
+        json(&r.dir),
+        json(&r.whole),
         "sweep.json equal but for the timing"
     );
     // a resume of a complete sweep flies nothing
-    let done = std::process::Command::new(env!("CARGO_BIN_EXE_qsls"))
-        .args(&r)
-        .output()
-        .unwrap();
+    let done = qsls(&r.resume);
     assert!(String::from_utf8_lossy(&done.stdout).contains("complete already"));
 }
 
 #[test]
 fn a_realism_study_stopped_by_sigterm_keeps_its_draws_and_resumed_writes_the_same_draws() {
-    let (dir, whole) = (tmp("realism-sigterm"), tmp("realism-whole"));
     let args = |d: &std::path::Path| -> Vec<String> {
         [
             "validate",
@@ -430,48 +463,16 @@ fn a_realism_study_stopped_by_sigterm_keeps_its_draws_and_resumed_writes_the_sam
         .map(String::from)
         .to_vec()
     };
-    let a = args(&dir);
-    let a: Vec<&str> = a.iter().map(|s| s.as_str()).collect();
-    let journal = dir.join("realism-draws.jsonl");
-    let (code, err) = interrupted(&a, &journal, 5);
-    assert_eq!(code, Some(130), "{err}");
-    assert!(
-        err.contains("draws, in") && err.contains("--resume"),
-        "{err}"
-    );
-    let kept = std::fs::read_to_string(&journal).unwrap().lines().count() - 1;
-    assert!((5..120).contains(&kept), "{kept} draws kept");
-    let mut r = a.clone();
-    r.push("--resume");
-    let resumed = std::process::Command::new(env!("CARGO_BIN_EXE_qsls"))
-        .args(&r)
-        .output()
-        .unwrap();
-    assert!(
-        resumed.status.success(),
-        "{}",
-        String::from_utf8_lossy(&resumed.stderr)
-    );
-    assert!(!journal.exists());
-    let w = args(&whole);
-    let w: Vec<&str> = w.iter().map(|s| s.as_str()).collect();
-    assert!(
-        std::process::Command::new(env!("CARGO_BIN_EXE_qsls"))
-            .args(&w)
-            .output()
-            .unwrap()
-            .status
-            .success()
-    );
+    let r = interrupt_and_resume("realism-sigterm", args, "realism-draws.jsonl", 5, 120);
     let draws = |d: &std::path::Path| {
         std::fs::read_to_string(d.join("exp-tether-offset/realism-draws.json")).unwrap()
     };
     assert_eq!(
-        draws(&dir),
-        draws(&whole),
+        draws(&r.dir),
+        draws(&r.whole),
         "realism-draws.json byte for byte"
     );
-    for d in [dir, whole] {
+    for d in [r.dir, r.whole] {
         let _ = std::fs::remove_dir_all(d);
     }
 }
