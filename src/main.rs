@@ -482,7 +482,7 @@ fn sweep(
     }
     stop_on_signals()?;
     let bar = qsls::plot::progress_bar(
-        spec.indices(shard).len() - kept,
+        qsls::batch::remaining(spec.indices(shard).len(), Some(&journal)),
         true,
         "{bar:40} {pos}/{len} runs [{elapsed} < {eta}]",
     )

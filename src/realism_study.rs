@@ -307,25 +307,24 @@ pub fn study(
         _ => None,
     };
     bar.finish_and_clear();
-    let interrupted = |journal: &Option<crate::batch::Journal<Draw>>, done: usize| {
+    // (the journal is always `out/realism-draws.jsonl`)
+    let interrupted = |done: usize| {
         Ok(Studied::Interrupted {
             done,
             total: planned.len(),
-            journal: journal
-                .as_ref()
-                .map_or_else(|| out.join(JOURNAL), |j| j.path().to_path_buf()),
+            journal: out.join(JOURNAL),
         })
     };
     let flown_cases = match flown_cases? {
         crate::batch::Outcome::Complete(c) => c,
         crate::batch::Outcome::Interrupted { .. } => {
-            return interrupted(&journal, journal.as_ref().map_or(0, |j| j.found().len()));
+            return interrupted(journal.as_ref().map_or(0, |j| j.found().len()));
         }
     };
     let flown_draws = match flown_draws.expect("flown once the cases are complete")? {
         crate::batch::Outcome::Complete(d) => d,
         crate::batch::Outcome::Interrupted { done, .. } => {
-            return interrupted(&journal, done.len());
+            return interrupted(done.len());
         }
     };
     let mut rows: Vec<StudyRow> = Vec::new();
